@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB ADAPTRACE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(ADAPTRACE_BENCH_SOURCES)
+  add_executable(adaptrace_bench ${ADAPTRACE_BENCH_SOURCES})
+  target_link_libraries(adaptrace_bench PRIVATE adaptrace_core benchmark::benchmark)
+  set_target_properties(adaptrace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

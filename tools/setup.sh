@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs what adaptrace needs from Debian 12 (only what is missing) and builds it.
+#   tools/setup.sh [--sanitize]     -> build/ (Release) or build-sanitize/ (ASan + UBSan)
+# Idempotent: with everything installed and nothing changed it returns in seconds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(cmake ninja-build g++ pkg-config libembree-dev libtbb-dev libopenexr-dev libstb-dev
+  nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libassimp-dev assimp-testmodels)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "adaptrace setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >&2
+fi
+
+build_dir=build
+cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=Release)
+if [ "${1:-}" = "--sanitize" ]; then
+  build_dir=build-sanitize
+  cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADAPTRACE_SANITIZE=ON -DADAPTRACE_BUILD_BENCH=OFF)
+fi
+if [ ! -f "$build_dir/build.ninja" ]; then
+  cmake -S . -B "$build_dir" "${cmake_args[@]}" >&2
+fi
+cmake --build "$build_dir" -j "$(nproc)" >&2
+echo "$build_dir"
