@@ -1,0 +1,312 @@
+#include <adaptrace/accelerator.h>
+#include <embree3/rtcore.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace adaptrace {
+
+namespace {
+
+// What an Embree geometry stands for, so a hit can be turned into a SurfaceHit.
+enum class GeometryKind { kSpheres, kQuads, kMesh };
+
+struct GeometryRecord {
+  GeometryKind kind = GeometryKind::kSpheres;
+  std::vector<int> sphere_index;   // kSpheres: primID -> SceneDescription::spheres index
+  std::vector<Vec3> quad_normal;   // kQuads: primID -> unit normal
+  std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
+  std::vector<int> quad_light;     // kQuads: primID -> light index or -1
+  int mesh_index = -1;             // kMesh
+};
+
+void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
+  auto* last_error = static_cast<std::string*>(user);
+  if (code != RTC_ERROR_NONE) *last_error = message ? message : "unknown Embree error";
+}
+
+void FillRay(const Ray& r, RTCRay* out) {
+  out->org_x = r.origin.x, out->org_y = r.origin.y, out->org_z = r.origin.z;
+  out->dir_x = r.direction.x, out->dir_y = r.direction.y, out->dir_z = r.direction.z;
+  out->tnear = r.tmin, out->tfar = r.tmax, out->time = r.time;
+  out->mask = 0xffffffffu, out->id = 0, out->flags = 0;
+}
+
+}  // namespace
+
+struct Accelerator::Impl {
+  const SceneDescription& scene;
+  RTCDevice device = nullptr;
+  RTCScene rtc_scene = nullptr;
+  std::string last_error;
+  std::vector<GeometryRecord> records;  // indexed by Embree geomID
+  float shutter_open, shutter_length;
+
+  explicit Impl(const SceneDescription& s)
+      : scene(s),
+        shutter_open(s.camera.shutter_open),
+        shutter_length(s.camera.shutter_close - s.camera.shutter_open) {}
+
+  ~Impl() {
+    if (rtc_scene) rtcReleaseScene(rtc_scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  void CheckError(const char* what) {
+    if (!last_error.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + last_error);
+  }
+
+  // Objects that move get two time steps (shutter open and close); Embree interpolates.
+  static bool Moves(const Vec3& velocity) { return !(velocity == Vec3(0.0f)); }
+  Vec3 OffsetAtStep(const Vec3& velocity, int step) const {
+    return velocity * (shutter_open + shutter_length * static_cast<float>(step));
+  }
+
+  unsigned Attach(RTCGeometry geometry, GeometryRecord record) {
+    rtcCommitGeometry(geometry);
+    const unsigned id = rtcAttachGeometry(rtc_scene, geometry);
+    rtcReleaseGeometry(geometry);
+    CheckError("building geometry");
+    if (records.size() <= id) records.resize(id + 1);
+    records[id] = std::move(record);
+    return id;
+  }
+
+  void AddSpheres(bool moving) {
+    GeometryRecord record;
+    record.kind = GeometryKind::kSpheres;
+    for (size_t i = 0; i < scene.spheres.size(); ++i)
+      if (Moves(scene.spheres[i].velocity) == moving) record.sphere_index.push_back(static_cast<int>(i));
+    if (record.sphere_index.empty()) return;
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    const int steps = moving ? 2 : 1;
+    rtcSetGeometryTimeStepCount(geometry, steps);
+    for (int step = 0; step < steps; ++step) {
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
+                                                            RTC_FORMAT_FLOAT4, 4 * sizeof(float),
+                                                            record.sphere_index.size()));
+      for (size_t k = 0; k < record.sphere_index.size(); ++k) {
+        const Sphere& s = scene.spheres[record.sphere_index[k]];
+        const Vec3 c = s.center + (moving ? OffsetAtStep(s.velocity, step) : Vec3(0.0f));
+        v[4 * k + 0] = c.x, v[4 * k + 1] = c.y, v[4 * k + 2] = c.z, v[4 * k + 3] = s.radius;
+      }
+    }
+    Attach(geometry, std::move(record));
+  }
+
+  struct QuadSource {
+    Vec3 corner, edge_u, edge_v, velocity;
+    int material, light;
+  };
+
+  void AddQuads(bool moving) {
+    std::vector<QuadSource> quads;
+    for (const Quad& q : scene.quads)
+      if (Moves(q.velocity) == moving) quads.push_back({q.corner, q.edge_u, q.edge_v, q.velocity, q.material, -1});
+    if (!moving)  // quad lights are visible, static emitters
+      for (size_t i = 0; i < scene.quad_lights.size(); ++i) {
+        const QuadLight& l = scene.quad_lights[i];
+        quads.push_back({l.corner, l.edge_u, l.edge_v, Vec3(0.0f), -1, static_cast<int>(i)});
+      }
+    if (quads.empty()) return;
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
+    const int steps = moving ? 2 : 1;
+    rtcSetGeometryTimeStepCount(geometry, steps);
+    for (int step = 0; step < steps; ++step) {
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
+                                                            RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                            4 * quads.size()));
+      for (size_t k = 0; k < quads.size(); ++k) {
+        const QuadSource& q = quads[k];
+        const Vec3 base = q.corner + (moving ? OffsetAtStep(q.velocity, step) : Vec3(0.0f));
+        const Vec3 corners[4] = {base, base + q.edge_u, base + q.edge_u + q.edge_v, base + q.edge_v};
+        for (int c = 0; c < 4; ++c) {
+          v[3 * (4 * k + c) + 0] = corners[c].x;
+          v[3 * (4 * k + c) + 1] = corners[c].y;
+          v[3 * (4 * k + c) + 2] = corners[c].z;
+        }
+      }
+    }
+    auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), quads.size()));
+    GeometryRecord record;
+    record.kind = GeometryKind::kQuads;
+    for (size_t k = 0; k < quads.size(); ++k) {
+      for (unsigned c = 0; c < 4; ++c) index[4 * k + c] = static_cast<unsigned>(4 * k + c);
+      record.quad_normal.push_back(Normalize(Cross(quads[k].edge_u, quads[k].edge_v)));
+      record.quad_material.push_back(quads[k].material);
+      record.quad_light.push_back(quads[k].light);
+    }
+    Attach(geometry, std::move(record));
+  }
+
+  void AddMesh(int mesh_index) {
+    const TriangleMesh& mesh = scene.meshes[mesh_index];
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const bool moving = Moves(mesh.velocity);
+    const int steps = moving ? 2 : 1;
+    rtcSetGeometryTimeStepCount(geometry, steps);
+    for (int step = 0; step < steps; ++step) {
+      auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
+                                                            RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                            mesh.positions.size()));
+      const Vec3 offset = moving ? OffsetAtStep(mesh.velocity, step) : Vec3(0.0f);
+      for (size_t k = 0; k < mesh.positions.size(); ++k) {
+        const Vec3 p = mesh.positions[k] + offset;
+        v[3 * k + 0] = p.x, v[3 * k + 1] = p.y, v[3 * k + 2] = p.z;
+      }
+    }
+    auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
+                                                                 RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                                                 mesh.triangles.size()));
+    for (size_t k = 0; k < mesh.triangles.size(); ++k)
+      for (int c = 0; c < 3; ++c) index[3 * k + c] = mesh.triangles[k][c];
+    GeometryRecord record;
+    record.kind = GeometryKind::kMesh;
+    record.mesh_index = mesh_index;
+    Attach(geometry, std::move(record));
+  }
+
+  // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs.
+  void FillHit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
+               const Vec3& embree_ng, SurfaceHit* hit) const {
+    const GeometryRecord& record = records[geom_id];
+    hit->t = t;
+    hit->point = ray.origin + ray.direction * t;
+    hit->light = -1;
+    switch (record.kind) {
+      case GeometryKind::kSpheres: {
+        const Sphere& s = scene.spheres[record.sphere_index[prim_id]];
+        hit->geometric_normal = Normalize(embree_ng);
+        hit->shading_normal = hit->geometric_normal;
+        hit->material = s.material;
+        break;
+      }
+      case GeometryKind::kQuads:
+        hit->geometric_normal = record.quad_normal[prim_id];
+        hit->shading_normal = hit->geometric_normal;
+        hit->material = record.quad_material[prim_id];
+        hit->light = record.quad_light[prim_id];
+        break;
+      case GeometryKind::kMesh: {
+        const TriangleMesh& mesh = scene.meshes[record.mesh_index];
+        const auto& tri = mesh.triangles[prim_id];
+        const Vec3 n = Cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
+                             mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+        hit->geometric_normal = Normalize(n);
+        hit->shading_normal = hit->geometric_normal;
+        if (!mesh.normals.empty()) {
+          const Vec3 interpolated = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u +
+                                    mesh.normals[tri[2]] * v;
+          const float length = Length(interpolated);
+          if (length > 1e-8f) hit->shading_normal = interpolated / length;
+        }
+        hit->material = mesh.material;
+        break;
+      }
+    }
+  }
+};
+
+Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique<Impl>(scene)) {
+  Impl& m = *impl_;
+  m.device = rtcNewDevice(nullptr);
+  if (!m.device) throw std::runtime_error("Embree: cannot create a device");
+  rtcSetDeviceErrorFunction(m.device, ThrowOnDeviceError, &m.last_error);
+  m.rtc_scene = rtcNewScene(m.device);
+  rtcSetSceneBuildQuality(m.rtc_scene, RTC_BUILD_QUALITY_HIGH);
+  m.CheckError("creating the scene");
+  for (bool moving : {false, true}) {
+    m.AddSpheres(moving);
+    m.AddQuads(moving);
+  }
+  for (size_t i = 0; i < scene.meshes.size(); ++i) m.AddMesh(static_cast<int>(i));
+  rtcCommitScene(m.rtc_scene);
+  m.CheckError("building the BVH");
+}
+
+Accelerator::~Accelerator() = default;
+
+bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayhit;
+  FillRay(ray, &rayhit.ray);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->rtc_scene, &context, &rayhit);
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  impl_->FillHit(ray, rayhit.ray.tfar, rayhit.hit.geomID, rayhit.hit.primID, rayhit.hit.u,
+                 rayhit.hit.v, Vec3(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z), hit);
+  return true;
+}
+
+bool Accelerator::IntersectRaw(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayhit;
+  FillRay(ray, &rayhit.ray);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->rtc_scene, &context, &rayhit);
+  return rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+}
+
+bool Accelerator::Occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r;
+  FillRay(ray, &r);
+  rtcOccluded1(impl_->rtc_scene, &context, &r);
+  return r.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+namespace {
+void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
+  for (int i = 0; i < Accelerator::kPacketSize; ++i) {
+    valid[i] = i < count ? -1 : 0;
+    const Ray& r = rays[i < count ? i : 0];
+    packet->ray.org_x[i] = r.origin.x, packet->ray.org_y[i] = r.origin.y;
+    packet->ray.org_z[i] = r.origin.z;
+    packet->ray.dir_x[i] = r.direction.x, packet->ray.dir_y[i] = r.direction.y;
+    packet->ray.dir_z[i] = r.direction.z;
+    packet->ray.tnear[i] = r.tmin, packet->ray.tfar[i] = r.tmax, packet->ray.time[i] = r.time;
+    packet->ray.mask[i] = 0xffffffffu, packet->ray.id[i] = static_cast<unsigned>(i);
+    packet->ray.flags[i] = 0;
+    packet->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    packet->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+  }
+}
+}  // namespace
+
+void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[kPacketSize];
+  alignas(32) RTCRayHit8 packet;
+  FillPacket(rays, count, valid, &packet);
+  rtcIntersect8(valid, impl_->rtc_scene, &context, &packet);
+  for (int i = 0; i < count; ++i) {
+    found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (!found[i]) continue;
+    impl_->FillHit(rays[i], packet.ray.tfar[i], packet.hit.geomID[i], packet.hit.primID[i],
+                   packet.hit.u[i], packet.hit.v[i],
+                   Vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]), &hits[i]);
+  }
+}
+
+int Accelerator::IntersectPacketRaw(const Ray* rays, int count) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(32) int valid[kPacketSize];
+  alignas(32) RTCRayHit8 packet;
+  FillPacket(rays, count, valid, &packet);
+  rtcIntersect8(valid, impl_->rtc_scene, &context, &packet);
+  int hit_count = 0;
+  for (int i = 0; i < count; ++i) hit_count += packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+  return hit_count;
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,76 @@
+#include <adaptrace/builtin_scenes.h>
+#include <adaptrace/errors.h>
+
+#include <functional>
+#include <map>
+
+namespace adaptrace {
+
+namespace {
+
+int AddMaterial(SceneDescription& scene, Material m) {
+  scene.materials.push_back(std::move(m));
+  return static_cast<int>(scene.materials.size()) - 1;
+}
+
+// The paper's kind of scene: a floor and a back wall, a mirror sphere, a diffuse and a
+// shiny sphere and a box-ish quad, lit by one square area light from above.
+SceneDescription DefaultScene() {
+  SceneDescription scene;
+  scene.name = "builtin:default";
+  scene.camera.eye = {0, 2.2f, 7.5f};
+  scene.camera.target = {0, 0.9f, 0};
+  scene.camera.vertical_fov_degrees = 40;
+  scene.image = {640, 480};
+  scene.background = {0.02f, 0.02f, 0.03f};
+  scene.ambient = {0.03f, 0.03f, 0.03f};
+  scene.max_depth = 5;
+
+  const int floor = AddMaterial(scene, {.name = "floor", .diffuse = {0.7f, 0.7f, 0.65f}});
+  const int wall = AddMaterial(scene, {.name = "wall", .diffuse = {0.55f, 0.6f, 0.7f}});
+  const int red = AddMaterial(scene, {.name = "red", .diffuse = {0.75f, 0.15f, 0.12f},
+                                      .specular = {0.3f, 0.3f, 0.3f}, .shininess = 60});
+  const int mirror = AddMaterial(scene, {.name = "mirror", .diffuse = {0.05f, 0.05f, 0.05f},
+                                         .reflective = {0.85f, 0.85f, 0.85f}});
+  const int green = AddMaterial(scene, {.name = "green", .diffuse = {0.2f, 0.6f, 0.25f}});
+
+  scene.quads.push_back({{-6, 0, -4}, {0, 0, 10}, {12, 0, 0}, floor});  // floor faces +y
+  scene.quads.push_back({{-6, 0, -4}, {12, 0, 0}, {0, 6, 0}, wall});    // back wall faces +z
+  scene.spheres.push_back({{-1.6f, 1.0f, 0.0f}, 1.0f, mirror});
+  scene.spheres.push_back({{1.3f, 0.7f, 0.9f}, 0.7f, red});
+  // A small upright card (two-sided quad) that casts a long shadow.
+  scene.quads.push_back({{0.0f, 0.0f, -1.6f}, {1.2f, 0, -0.4f}, {0, 1.6f, 0}, green});
+
+  // Square light facing down (edge_u x edge_v points to -y).
+  scene.quad_lights.push_back({{-0.75f, 4.5f, -0.25f}, {1.5f, 0, 0}, {0, 0, 1.5f}, {9, 9, 8.5f}});
+  return scene;
+}
+
+const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>& Registry() {
+  static const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>
+      registry = {
+          {"default",
+           {"spheres (one mirror) and a card on a floor under a square area light", DefaultScene}},
+      };
+  return registry;
+}
+
+}  // namespace
+
+std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
+  std::vector<BuiltinSceneInfo> list;
+  for (const auto& [name, entry] : Registry()) list.push_back({name, entry.first});
+  return list;
+}
+
+SceneDescription MakeBuiltinScene(const std::string& name) {
+  const auto it = Registry().find(name);
+  if (it == Registry().end()) {
+    std::string known;
+    for (const auto& [known_name, entry] : Registry()) known += (known.empty() ? "" : ", ") + known_name;
+    throw InputError("builtin:" + name + ": error: no such built-in scene (known: " + known + ")");
+  }
+  return it->second.second();
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,49 @@
+#include <adaptrace/camera.h>
+
+namespace adaptrace {
+
+Camera::Camera(const CameraDescription& d, int width, int height)
+    : eye_(d.eye), width_(width), height_(height) {
+  forward_ = Normalize(d.target - d.eye);
+  right_ = Normalize(Cross(forward_, d.up));
+  up_ = Cross(right_, forward_);
+  half_height_ = std::tan(0.5f * d.vertical_fov_degrees * kPi / 180.0f);
+  half_width_ = half_height_ * static_cast<float>(width) / static_cast<float>(height);
+  aperture_radius_ = d.aperture_radius;
+  focus_distance_ = d.focus_distance > 0 ? d.focus_distance : Length(d.target - d.eye);
+}
+
+Ray Camera::GenerateRay(const CameraSample& sample) const {
+  const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
+  const float ndc_y = 1.0f - 2.0f * sample.film.y / static_cast<float>(height_);
+  const Vec3 direction = forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
+  Ray ray;
+  ray.time = sample.time;
+  if (aperture_radius_ <= 0) {
+    ray.origin = eye_;
+    ray.direction = Normalize(direction);
+    return ray;
+  }
+  // Thin lens: every ray through the lens meets the pinhole ray on the plane of focus.
+  const Vec3 focus_point = eye_ + direction * focus_distance_;
+  const Vec2 disc = SampleUnitDisc(sample.lens);
+  ray.origin = eye_ + (right_ * disc.x + up_ * disc.y) * aperture_radius_;
+  ray.direction = Normalize(focus_point - ray.origin);
+  return ray;
+}
+
+Vec2 SampleUnitDisc(Vec2 u) {
+  const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+  if (a == 0 && b == 0) return {0, 0};
+  float r, phi;
+  if (std::abs(a) > std::abs(b)) {
+    r = a;
+    phi = (kPi / 4) * (b / a);
+  } else {
+    r = b;
+    phi = (kPi / 2) - (kPi / 4) * (a / b);
+  }
+  return {r * std::cos(phi), r * std::sin(phi)};
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,37 @@
+#pragma once
+// Perspective camera: a pinhole, or a thin lens when the aperture is non-zero, open over a
+// shutter interval. Callers pass a CameraSample, so depth of field and motion blur only
+// change what they put in it.
+
+#include <adaptrace/random.h>
+#include <adaptrace/ray.h>
+#include <adaptrace/scene_description.h>
+
+namespace adaptrace {
+
+struct CameraSample {
+  Vec2 film;        // continuous raster position: (0,0) top-left corner, (w,h) bottom-right
+  Vec2 lens{0.5f, 0.5f};  // point on the lens in [0,1)^2; the centre for a pinhole
+  float time = 0;   // fraction of the shutter interval in [0, 1]
+};
+
+class Camera {
+ public:
+  Camera(const CameraDescription& description, int width, int height);
+
+  Ray GenerateRay(const CameraSample& sample) const;
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  Vec3 eye_;
+  Vec3 right_, up_, forward_;  // orthonormal camera frame
+  float half_width_, half_height_;  // of the image plane at distance 1
+  float aperture_radius_, focus_distance_;
+  int width_, height_;
+};
+
+// Concentric (Shirley-Chiu) map from the unit square to the unit disc: keeps strata compact.
+Vec2 SampleUnitDisc(Vec2 u);
+
+}  // namespace adaptrace

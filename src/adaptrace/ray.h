@@ -1,0 +1,27 @@
+#pragma once
+
+#include <adaptrace/vecmath.h>
+
+#include <limits>
+
+namespace adaptrace {
+
+struct Ray {
+  Vec3 origin;
+  Vec3 direction;  // not necessarily unit length for shadow rays
+  float tmin = 0;
+  float tmax = std::numeric_limits<float>::infinity();
+  float time = 0;  // fraction of the shutter interval, in [0, 1]
+};
+
+// Where a ray met a surface.
+struct SurfaceHit {
+  float t = 0;
+  Vec3 point;
+  Vec3 geometric_normal;  // unit, as the surface is oriented (not flipped towards the ray)
+  Vec3 shading_normal;    // unit, interpolated for meshes with normals, else = geometric
+  int material = 0;
+  int light = -1;  // index of the quad light this surface is, or -1
+};
+
+}  // namespace adaptrace

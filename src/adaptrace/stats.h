@@ -1,0 +1,22 @@
+#pragma once
+// What a render did, as data: the stats JSON file and the one-line summary both come
+// from here. JSON keys are an interface (scripts read them): add, never rename.
+
+#include <adaptrace/renderer.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace adaptrace {
+
+nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOptions& options,
+                               const RenderResult& result);
+
+// "640x480 in 0.41 s: 307200 camera + 520311 shadow + 40211 reflection = 867722 rays, 2.1 Mrays/s"
+std::string RenderSummary(const RenderResult& result);
+
+// Writes text to a temporary file beside `path` and renames it into place.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace adaptrace
