@@ -1,12 +1,12 @@
 #include <adaptrace/errors.h>
+#include <fmt/format.h>
 
 namespace adaptrace {
 
 std::string FormatLocation(const SourceLocation& where) {
-  std::string text = where.file;
-  if (where.line > 0) text += ":" + std::to_string(where.line);
-  if (where.line > 0 && where.column > 0) text += ":" + std::to_string(where.column);
-  return text;
+  if (where.line <= 0) return where.file;
+  if (where.column <= 0) return fmt::format("{}:{}", where.file, where.line);
+  return fmt::format("{}:{}:{}", where.file, where.line, where.column);
 }
 
 }  // namespace adaptrace

@@ -1,0 +1,77 @@
+#include <adaptrace/camera.h>
+#include <gtest/gtest.h>
+
+namespace adaptrace {
+namespace {
+
+CameraDescription LookDownMinusZ(float fov) {
+  CameraDescription d;
+  d.eye = {1, 2, 3};
+  d.target = {1, 2, -7};
+  d.up = {0, 1, 0};
+  d.vertical_fov_degrees = fov;
+  return d;
+}
+
+TEST(Camera, CentreRayPointsAtTarget) {
+  const Camera camera(LookDownMinusZ(60), 200, 100);
+  const Ray r = camera.GenerateRay({{100, 50}});
+  EXPECT_EQ(r.origin, Vec3(1, 2, 3));
+  EXPECT_NEAR(r.direction.x, 0, 1e-6f);
+  EXPECT_NEAR(r.direction.y, 0, 1e-6f);
+  EXPECT_NEAR(r.direction.z, -1, 1e-6f);
+}
+
+TEST(Camera, EdgeRaysSpanTheFieldOfView) {
+  const Camera camera(LookDownMinusZ(90), 200, 100);
+  // Top edge centre: 45 degrees up. Right edge centre: atan(2 * tan 45) to the right.
+  const Ray top = camera.GenerateRay({{100, 0}});
+  EXPECT_NEAR(top.direction.y, std::sin(kPi / 4), 1e-5f);
+  EXPECT_NEAR(top.direction.z, -std::cos(kPi / 4), 1e-5f);
+  const Ray right = camera.GenerateRay({{200, 50}});
+  EXPECT_NEAR(right.direction.x / -right.direction.z, 2.0f, 1e-5f);
+  const Ray bottom_left = camera.GenerateRay({{0, 100}});
+  EXPECT_LT(bottom_left.direction.x, 0);
+  EXPECT_LT(bottom_left.direction.y, 0);
+}
+
+TEST(Camera, ZeroApertureLensSampleEqualsPinhole) {
+  CameraDescription d = LookDownMinusZ(50);
+  const Camera pinhole(d, 64, 48);
+  d.aperture_radius = 0;
+  d.focus_distance = 3;
+  const Camera lens(d, 64, 48);
+  const Ray a = pinhole.GenerateRay({{10.5f, 20.25f}, {0.9f, 0.1f}, 0.3f});
+  const Ray b = lens.GenerateRay({{10.5f, 20.25f}, {0.9f, 0.1f}, 0.3f});
+  EXPECT_EQ(a.origin, b.origin);
+  EXPECT_EQ(a.direction, b.direction);
+  EXPECT_EQ(b.time, 0.3f);
+}
+
+TEST(Camera, ThinLensRaysMeetOnThePlaneOfFocus) {
+  CameraDescription d = LookDownMinusZ(50);
+  d.aperture_radius = 0.5f;
+  d.focus_distance = 4;
+  const Camera camera(d, 64, 48);
+  const Vec2 film{40.0f, 10.0f};
+  Vec3 first_point;
+  for (int i = 0; i < 4; ++i) {
+    const Ray r = camera.GenerateRay({film, {0.1f + 0.25f * i, 0.8f - 0.2f * i}});
+    const float t = (-1.0f - r.origin.z) / r.direction.z;  // plane of focus: z = 3 - 4
+    const Vec3 p = r.origin + r.direction * t;
+    if (i == 0) first_point = p;
+    EXPECT_NEAR(p.x, first_point.x, 1e-4f);
+    EXPECT_NEAR(p.y, first_point.y, 1e-4f);
+  }
+}
+
+TEST(Camera, UnitDiscMapStaysInsideTheDisc) {
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j) {
+      const Vec2 p = SampleUnitDisc({i / 10.0f, j / 10.0f});
+      EXPECT_LE(p.x * p.x + p.y * p.y, 1.0f + 1e-5f);
+    }
+}
+
+}  // namespace
+}  // namespace adaptrace

@@ -1,0 +1,113 @@
+// Shading against closed forms: Lambert from a point light, and the exact irradiance of a
+// quad light against brute-force quadrature of the irradiance integral.
+
+#include <adaptrace/integrator.h>
+#include <adaptrace/lights.h>
+#include <gtest/gtest.h>
+
+#include "test_scenes.h"
+
+namespace adaptrace {
+namespace {
+
+struct LambertCase {
+  Vec3 light_position;
+  float expected_cosine_over_r2;
+};
+
+class LambertPointLight : public ::testing::TestWithParam<LambertCase> {};
+
+TEST_P(LambertPointLight, RadianceIsAlbedoOverPiTimesIntensityCosineOverR2) {
+  SceneDescription description = testing::EmptyScene();
+  description.spheres.push_back({{0, 0, 0}, 1.0f, 0});  // kd 0.5
+  const Rgb intensity(10.0f, 5.0f, 2.0f);
+  description.point_lights.push_back({GetParam().light_position, intensity});
+  const Scene scene(description);
+  const Integrator integrator(scene);
+  Ray ray;
+  ray.origin = {0, 0, 5};
+  ray.direction = {0, 0, -1};  // meets the sphere at (0, 0, 1), normal +z
+  RayCounts counts;
+  const Rgb radiance = integrator.Li(ray, 0, RandomStream(1), counts);
+  const Rgb expected = intensity * (0.5f / kPi * GetParam().expected_cosine_over_r2);
+  EXPECT_NEAR(radiance.x, expected.x, 1e-5f * expected.x + 1e-7f);
+  EXPECT_NEAR(radiance.y, expected.y, 1e-5f * expected.y + 1e-7f);
+  EXPECT_NEAR(radiance.z, expected.z, 1e-5f * expected.z + 1e-7f);
+  EXPECT_EQ(counts.shadow, GetParam().expected_cosine_over_r2 > 0 ? 1u : 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Positions, LambertPointLight,
+    ::testing::Values(LambertCase{{0, 0, 3}, 1.0f / 4.0f},                      // overhead, r = 2
+                      LambertCase{{0, 2, 3}, 0.70710678f / 8.0f},               // 45 degrees
+                      LambertCase{{0, -4, 1 + 4 * 1.7320508f}, 0.8660254f / 64.0f},  // 30 degrees, r = 8
+                      LambertCase{{0, 0, -3}, 0.0f}));                          // behind: dark
+
+TEST(LambertPointLight, OccluderCastsAShadow) {
+  SceneDescription description = testing::EmptyScene();
+  description.spheres.push_back({{0, 0, 0}, 1.0f, 0});
+  description.spheres.push_back({{0, 0, 2}, 0.2f, 0});  // between the point and the light
+  description.point_lights.push_back({{0, 0, 3}, Rgb(10.0f)});
+  const Scene scene(description);
+  RayCounts counts;
+  // Straight down the axis the small sphere blocks the light.
+  Ray ray;
+  ray.origin = {0, 0, 1.5f};
+  ray.direction = {0, 0, -1};
+  EXPECT_EQ(Integrator(scene).Li(ray, 0, RandomStream(1), counts), Rgb(0.0f));
+}
+
+// Irradiance integral E = L * integral over the light of cos(theta) cos(theta') / r^2 dA,
+// by the midpoint rule on a fine grid.
+Rgb QuadratureIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
+  constexpr int kSteps = 600;
+  const Vec3 light_normal = light.Normal();
+  const float cell_area = light.Area() / (kSteps * kSteps);
+  double sum = 0;
+  for (int i = 0; i < kSteps; ++i)
+    for (int j = 0; j < kSteps; ++j) {
+      const Vec3 q = QuadLightPoint(light, (i + 0.5f) / kSteps, (j + 0.5f) / kSteps);
+      const Vec3 d = q - p;
+      const float r2 = Dot(d, d);
+      const Vec3 w = d / std::sqrt(r2);
+      const float cos_p = Dot(n, w), cos_q = -Dot(light_normal, w);
+      if (cos_p > 0 && cos_q > 0) sum += cos_p * cos_q / r2 * cell_area;
+    }
+  return light.radiance * static_cast<float>(sum);
+}
+
+struct IrradianceCase {
+  Vec3 point, normal;
+};
+
+class QuadIrradiance : public ::testing::TestWithParam<IrradianceCase> {};
+
+TEST_P(QuadIrradiance, ClosedFormMatchesQuadrature) {
+  // 2 x 1 light at height 2 facing down.
+  const QuadLight light{{-1, 2, -0.5f}, {2, 0, 0}, {0, 0, 1}, Rgb(3.0f, 2.0f, 1.0f)};
+  ASSERT_LT(light.Normal().y, 0);
+  const Vec3 n = Normalize(GetParam().normal);
+  const Rgb exact = QuadLightIrradiance(light, GetParam().point, n);
+  const Rgb numeric = QuadratureIrradiance(light, GetParam().point, n);
+  EXPECT_NEAR(exact.x, numeric.x, 2e-3f * numeric.x + 1e-5f);
+  EXPECT_NEAR(exact.y, numeric.y, 2e-3f * numeric.y + 1e-5f);
+  EXPECT_NEAR(exact.z, numeric.z, 2e-3f * numeric.z + 1e-5f);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Points, QuadIrradiance,
+    ::testing::Values(IrradianceCase{{0, 0, 0}, {0, 1, 0}},       // straight below
+                      IrradianceCase{{3, 0, 1}, {0, 1, 0}},       // off to the side
+                      IrradianceCase{{0, 0, 0}, {1, 1, 0}},       // tilted normal
+                      IrradianceCase{{0, 1.5f, 0}, {1, 0, 0}},    // light half below horizon
+                      IrradianceCase{{0.5f, 1.9f, 0}, {0, 1, 0}}  // very close
+                      ));
+
+TEST(QuadIrradiance, ZeroBehindTheLightOrBelowTheHorizon) {
+  const QuadLight light{{-1, 2, -0.5f}, {2, 0, 0}, {0, 0, 1}, Rgb(1.0f)};
+  EXPECT_EQ(QuadLightIrradiance(light, {0, 3, 0}, {0, -1, 0}), Rgb(0.0f));  // above: back side
+  EXPECT_EQ(QuadLightIrradiance(light, {0, 0, 0}, {0, -1, 0}), Rgb(0.0f));  // facing away
+}
+
+}  // namespace
+}  // namespace adaptrace
