@@ -14,6 +14,8 @@ option(ADAPTRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAPTRACE_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# sqrt and friends need not set errno: lets them compile to single instructions.
+add_compile_options(-fno-math-errno)
 if(ADAPTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -46,11 +46,65 @@ SceneDescription DefaultScene() {
   return scene;
 }
 
+// A bumpy sphere of `rings` x 2 `rings` quads split into triangles, with smooth normals:
+// a closed 1M-triangle mesh at rings = 500, for testing and measuring big scenes.
+TriangleMesh BumpySphere(Vec3 centre, float radius, int rings, int material) {
+  TriangleMesh mesh;
+  mesh.source = "bumpy sphere";
+  mesh.material = material;
+  const int segments = 2 * rings;
+  const auto index = [&](int ring, int segment) {
+    return static_cast<uint32_t>(ring * (segments + 1) + segment);
+  };
+  mesh.positions.reserve(static_cast<size_t>(rings + 1) * (segments + 1));
+  for (int ring = 0; ring <= rings; ++ring) {
+    const float theta = kPi * ring / rings;
+    for (int segment = 0; segment <= segments; ++segment) {
+      const float phi = 2 * kPi * segment / segments;
+      const Vec3 direction(std::sin(theta) * std::cos(phi), std::cos(theta),
+                           std::sin(theta) * std::sin(phi));
+      const float bump = 1 + 0.06f * std::sin(9 * theta) * std::sin(7 * phi);
+      mesh.positions.push_back(centre + direction * (radius * bump));
+    }
+  }
+  mesh.triangles.reserve(static_cast<size_t>(rings) * segments * 2);
+  for (int ring = 0; ring < rings; ++ring)
+    for (int segment = 0; segment < segments; ++segment) {
+      const uint32_t a = index(ring, segment), b = index(ring, segment + 1);
+      const uint32_t c = index(ring + 1, segment), d = index(ring + 1, segment + 1);
+      mesh.triangles.push_back({a, b, c});
+      mesh.triangles.push_back({b, d, c});
+    }
+  // Smooth normals: area-weighted sum of the faces around each vertex.
+  mesh.normals.assign(mesh.positions.size(), Vec3(0.0f));
+  for (const auto& t : mesh.triangles) {
+    const Vec3 n = Cross(mesh.positions[t[1]] - mesh.positions[t[0]],
+                         mesh.positions[t[2]] - mesh.positions[t[0]]);
+    for (uint32_t v : t) mesh.normals[v] += n;
+  }
+  for (Vec3& n : mesh.normals) {
+    const float length = Length(n);
+    n = length > 0 ? n / length : Vec3(0, 1, 0);
+  }
+  return mesh;
+}
+
+// The default scene with its diffuse sphere replaced by a million-triangle mesh.
+SceneDescription BigMeshScene() {
+  SceneDescription scene = DefaultScene();
+  scene.name = "builtin:bigmesh";
+  const Sphere replaced = scene.spheres.back();
+  scene.spheres.pop_back();
+  scene.meshes.push_back(BumpySphere(replaced.center, replaced.radius, 500, replaced.material));
+  return scene;
+}
+
 const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>& Registry() {
   static const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>
       registry = {
           {"default",
            {"spheres (one mirror) and a card on a floor under a square area light", DefaultScene}},
+          {"bigmesh", {"the default scene with a 1M-triangle bumpy sphere mesh", BigMeshScene}},
       };
   return registry;
 }

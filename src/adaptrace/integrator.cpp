@@ -84,11 +84,10 @@ Rgb Integrator::DirectLight(const SurfaceHit& hit, const Material& m, const Vec3
   // of the whole light. The diffuse term uses the exact unoccluded irradiance; the
   // specular lobe is evaluated towards the centre as for a small light.
   for (const QuadLight& light : scene.quad_lights) {
-    const Rgb irradiance = QuadLightIrradiance(light, hit.point, n);
-    if (MaxComponent(irradiance) <= 0) continue;
+    if (!QuadLightReaches(light, hit.point, n)) continue;
     const Vec3 centre = light.Centre();
     if (!visible(centre)) continue;
-    radiance += diffuse_brdf * irradiance;
+    radiance += diffuse_brdf * QuadLightIrradiance(light, hit.point, n);
     if (specular) {
       const Vec3 to_light = centre - hit.point;
       const float distance2 = Dot(to_light, to_light);

@@ -11,6 +11,10 @@ namespace adaptrace {
 // sees only the light's back.
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
 
+// Whether any of the light can shine on p: p is in front of it and some corner is above
+// p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.
+bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
+
 // Point on the light for parameters (s, t) in [0,1]^2.
 inline Vec3 QuadLightPoint(const QuadLight& light, float s, float t) {
   return light.corner + light.edge_u * s + light.edge_v * t;
