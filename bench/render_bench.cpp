@@ -40,7 +40,7 @@ void BM_Renderer(benchmark::State& state) {
   uint64_t rays = 0;
   for (auto _ : state) {
     const RenderResult result = Render(scene, options);
-    rays += result.rays.total();
+    rays += result.rays().total();
     benchmark::DoNotOptimize(result.film.colour(0, 0));
   }
   state.counters["rays"] = benchmark::Counter(static_cast<double>(rays) / state.iterations());

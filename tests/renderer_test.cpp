@@ -33,19 +33,19 @@ TEST(Renderer, ImageIsBitIdenticalForOneAndTwoThreadsAndAnyTileSize) {
   const RenderResult odd_tiles = Render(scene, options);
   EXPECT_TRUE(SameBits(one.film, two.film));
   EXPECT_TRUE(SameBits(one.film, odd_tiles.film));
-  EXPECT_EQ(one.rays.total(), two.rays.total());
+  EXPECT_EQ(one.rays().total(), two.rays().total());
 }
 
 TEST(Renderer, CountsOneCameraRayPerPixelAndSumsThePerPixelCounts) {
   const Scene scene(SmallDefaultScene());
   const RenderResult result = Render(scene, RenderOptions{});
-  EXPECT_EQ(result.rays.camera, 96u * 72u);
-  EXPECT_GT(result.rays.shadow, 0u);
-  EXPECT_GT(result.rays.reflection, 0u);  // the mirror sphere is in view
-  RayCounts sum;
+  EXPECT_EQ(result.rays().camera, 96u * 72u);
+  EXPECT_GT(result.rays().shadow, 0u);
+  EXPECT_GT(result.rays().reflection, 0u);  // the mirror sphere is in view
+  BasicRayCounts<uint64_t> sum;
   for (int y = 0; y < 72; ++y)
     for (int x = 0; x < 96; ++x) sum += result.film.rays(x, y);
-  EXPECT_EQ(sum.total(), result.rays.total());
+  EXPECT_EQ(sum.total(), result.rays().total());
 }
 
 TEST(Renderer, DefaultSceneIsLitAndFinite) {

@@ -23,17 +23,17 @@ TEST_P(LambertPointLight, RadianceIsAlbedoOverPiTimesIntensityCosineOverR2) {
   const Rgb intensity(10.0f, 5.0f, 2.0f);
   description.point_lights.push_back({GetParam().light_position, intensity});
   const Scene scene(description);
-  const Integrator integrator(scene);
+  const Integrator integrator(scene, RenderSettings{});
   Ray ray;
   ray.origin = {0, 0, 5};
   ray.direction = {0, 0, -1};  // meets the sphere at (0, 0, 1), normal +z
-  RayCounts counts;
-  const Rgb radiance = integrator.Li(ray, 0, RandomStream(1), counts);
+  PixelCounts counts;
+  const Rgb radiance = integrator.Li(ray, {}, RandomStream(1), counts);
   const Rgb expected = intensity * (0.5f / kPi * GetParam().expected_cosine_over_r2);
   EXPECT_NEAR(radiance.x, expected.x, 1e-5f * expected.x + 1e-7f);
   EXPECT_NEAR(radiance.y, expected.y, 1e-5f * expected.y + 1e-7f);
   EXPECT_NEAR(radiance.z, expected.z, 1e-5f * expected.z + 1e-7f);
-  EXPECT_EQ(counts.shadow, GetParam().expected_cosine_over_r2 > 0 ? 1u : 0u);
+  EXPECT_EQ(counts.rays.shadow, GetParam().expected_cosine_over_r2 > 0 ? 1u : 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -49,12 +49,12 @@ TEST(LambertPointLight, OccluderCastsAShadow) {
   description.spheres.push_back({{0, 0, 2}, 0.2f, 0});  // between the point and the light
   description.point_lights.push_back({{0, 0, 3}, Rgb(10.0f)});
   const Scene scene(description);
-  RayCounts counts;
+  PixelCounts counts;
   // Straight down the axis the small sphere blocks the light.
   Ray ray;
   ray.origin = {0, 0, 1.5f};
   ray.direction = {0, 0, -1};
-  EXPECT_EQ(Integrator(scene).Li(ray, 0, RandomStream(1), counts), Rgb(0.0f));
+  EXPECT_EQ(Integrator(scene, RenderSettings{}).Li(ray, {}, RandomStream(1), counts), Rgb(0.0f));
 }
 
 // Irradiance integral E = L * integral over the light of cos(theta) cos(theta') / r^2 dA,

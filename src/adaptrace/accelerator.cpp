@@ -53,7 +53,8 @@ struct Accelerator::Impl {
   }
 
   void CheckError(const char* what) {
-    if (!last_error.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + last_error);
+    if (!last_error.empty())
+      throw std::runtime_error(std::string("Embree: ") + what + ": " + last_error);
   }
 
   // Objects that move get two time steps (shutter open and close); Embree interpolates.
@@ -76,7 +77,8 @@ struct Accelerator::Impl {
     GeometryRecord record;
     record.kind = GeometryKind::kSpheres;
     for (size_t i = 0; i < scene.spheres.size(); ++i)
-      if (Moves(scene.spheres[i].velocity) == moving) record.sphere_index.push_back(static_cast<int>(i));
+      if (Moves(scene.spheres[i].velocity) == moving)
+        record.sphere_index.push_back(static_cast<int>(i));
     if (record.sphere_index.empty()) return;
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     const int steps = moving ? 2 : 1;
@@ -102,7 +104,8 @@ struct Accelerator::Impl {
   void AddQuads(bool moving) {
     std::vector<QuadSource> quads;
     for (const Quad& q : scene.quads)
-      if (Moves(q.velocity) == moving) quads.push_back({q.corner, q.edge_u, q.edge_v, q.velocity, q.material, -1});
+      if (Moves(q.velocity) == moving)
+        quads.push_back({q.corner, q.edge_u, q.edge_v, q.velocity, q.material, -1});
     if (!moving)  // quad lights are visible, static emitters
       for (size_t i = 0; i < scene.quad_lights.size(); ++i) {
         const QuadLight& l = scene.quad_lights[i];
@@ -119,7 +122,8 @@ struct Accelerator::Impl {
       for (size_t k = 0; k < quads.size(); ++k) {
         const QuadSource& q = quads[k];
         const Vec3 base = q.corner + (moving ? OffsetAtStep(q.velocity, step) : Vec3(0.0f));
-        const Vec3 corners[4] = {base, base + q.edge_u, base + q.edge_u + q.edge_v, base + q.edge_v};
+        const Vec3 corners[4] = {base, base + q.edge_u, base + q.edge_u + q.edge_v,
+                                 base + q.edge_v};
         for (int c = 0; c < 4; ++c) {
           v[3 * (4 * k + c) + 0] = corners[c].x;
           v[3 * (4 * k + c) + 1] = corners[c].y;
@@ -156,9 +160,9 @@ struct Accelerator::Impl {
         v[3 * k + 0] = p.x, v[3 * k + 1] = p.y, v[3 * k + 2] = p.z;
       }
     }
-    auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
-                                                                 RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                                 mesh.triangles.size()));
+    auto* index = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), mesh.triangles.size()));
     for (size_t k = 0; k < mesh.triangles.size(); ++k)
       for (int c = 0; c < 3; ++c) index[3 * k + c] = mesh.triangles[k][c];
     GeometryRecord record;

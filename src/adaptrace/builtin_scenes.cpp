@@ -28,10 +28,13 @@ SceneDescription DefaultScene() {
 
   const int floor = AddMaterial(scene, {.name = "floor", .diffuse = {0.7f, 0.7f, 0.65f}});
   const int wall = AddMaterial(scene, {.name = "wall", .diffuse = {0.55f, 0.6f, 0.7f}});
-  const int red = AddMaterial(scene, {.name = "red", .diffuse = {0.75f, 0.15f, 0.12f},
-                                      .specular = {0.3f, 0.3f, 0.3f}, .shininess = 60});
-  const int mirror = AddMaterial(scene, {.name = "mirror", .diffuse = {0.05f, 0.05f, 0.05f},
-                                         .reflective = {0.85f, 0.85f, 0.85f}});
+  const int red = AddMaterial(scene, {.name = "red",
+                                      .diffuse = {0.75f, 0.15f, 0.12f},
+                                      .specular = {0.3f, 0.3f, 0.3f},
+                                      .shininess = 60});
+  const int mirror = AddMaterial(
+      scene,
+      {.name = "mirror", .diffuse = {0.05f, 0.05f, 0.05f}, .reflective = {0.85f, 0.85f, 0.85f}});
   const int green = AddMaterial(scene, {.name = "green", .diffuse = {0.2f, 0.6f, 0.25f}});
 
   scene.quads.push_back({{-6, 0, -4}, {0, 0, 10}, {12, 0, 0}, floor});  // floor faces +y
@@ -121,7 +124,8 @@ SceneDescription MakeBuiltinScene(const std::string& name) {
   const auto it = Registry().find(name);
   if (it == Registry().end()) {
     std::string known;
-    for (const auto& [known_name, entry] : Registry()) known += (known.empty() ? "" : ", ") + known_name;
+    for (const auto& [known_name, entry] : Registry())
+      known += (known.empty() ? "" : ", ") + known_name;
     throw InputError("builtin:" + name + ": error: no such built-in scene (known: " + known + ")");
   }
   return it->second.second();

@@ -10,9 +10,9 @@
 namespace adaptrace {
 
 struct CameraSample {
-  Vec2 film;        // continuous raster position: (0,0) top-left corner, (w,h) bottom-right
+  Vec2 film;              // continuous raster position: (0,0) top-left corner, (w,h) bottom-right
   Vec2 lens{0.5f, 0.5f};  // point on the lens in [0,1)^2; the centre for a pinhole
-  float time = 0;   // fraction of the shutter interval in [0, 1]
+  float time = 0;         // fraction of the shutter interval in [0, 1]
 };
 
 class Camera {
@@ -25,7 +25,7 @@ class Camera {
 
  private:
   Vec3 eye_;
-  Vec3 right_, up_, forward_;  // orthonormal camera frame
+  Vec3 right_, up_, forward_;       // orthonormal camera frame
   float half_width_, half_height_;  // of the image plane at distance 1
   float aperture_radius_, focus_distance_;
   int width_, height_;

@@ -5,53 +5,71 @@
 
 namespace adaptrace {
 
-size_t FilmBytesPerPixel() {
-  constexpr size_t kLayers = 5;  // ray-count layers in the EXR copy
-  return sizeof(Rgb) + sizeof(RayCounts) + sizeof(Rgb) + kLayers * sizeof(float);
+size_t FilmBytesPerPixel(int tracked_effects) {
+  constexpr size_t kRayLayers = 5;  // ray-count layers in the EXR copy
+  return 2 * sizeof(Rgb) + sizeof(BasicRayCounts<uint32_t>) + kRayLayers * sizeof(float) +
+         tracked_effects * (sizeof(BasicEffectCounts<uint32_t>) + sizeof(float));
 }
 
 void CheckImageSize(int width, int height, const std::string& what) {
   if (width <= 0 || height <= 0)
-    throw InputError(fmt::format("{}: image size must be positive, got {}x{}", what, width, height));
-  if (width > kMaxImageSide || height > kMaxImageSide ||
-      int64_t{width} * height > kMaxImagePixels)
-    throw InputError(fmt::format("{}: image size {}x{} is too large (at most {} per side and {} pixels)",
-                                 what, width, height, kMaxImageSide, kMaxImagePixels));
+    throw InputError(
+        fmt::format("{}: image size must be positive, got {}x{}", what, width, height));
+  if (width > kMaxImageSide || height > kMaxImageSide || int64_t{width} * height > kMaxImagePixels)
+    throw InputError(
+        fmt::format("{}: image size {}x{} is too large (at most {} per side and {} pixels)", what,
+                    width, height, kMaxImageSide, kMaxImagePixels));
   const double needed = static_cast<double>(width) * height * FilmBytesPerPixel();
   const double available =
       static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
   if (available > 0 && needed > 0.75 * available)
-    throw InputError(fmt::format("{}: image size {}x{} needs {:.1f} GiB, more than this machine has ({:.1f} GiB)",
-                                 what, width, height, needed / (1 << 30), available / (1 << 30)));
+    throw InputError(fmt::format(
+        "{}: image size {}x{} needs {:.1f} GiB, more than this machine has ({:.1f} GiB)", what,
+        width, height, needed / (1 << 30), available / (1 << 30)));
 }
 
-Film::Film(int width, int height)
+Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)
     : width_(width),
       height_(height),
       colour_(static_cast<size_t>(width) * height),
-      rays_(static_cast<size_t>(width) * height) {}
+      rays_(static_cast<size_t>(width) * height) {
+  for (int i = 0; i < kEffectCount; ++i)
+    if (tracked[i]) effects_[i].resize(colour_.size());
+}
+
+void Film::Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
+  const size_t i = Index(x, y);
+  colour_[i] = colour;
+  rays_[i] = counts.rays;
+  for (int e = 0; e < kEffectCount; ++e)
+    if (!effects_[e].empty()) effects_[e][i] = counts.effects[e];
+}
 
 RayCounts Film::TotalRays() const {
   RayCounts total;
-  for (const RayCounts& r : rays_) total += r;
+  for (const auto& r : rays_) total += r;
   return total;
 }
 
 Image Film::ToImage() const {
   Image image(width_, height_);
   image.pixels = colour_;
-  const auto layer = [&](const char* name, uint64_t RayCounts::*kind) {
-    ImageLayer l{name, std::vector<float>(rays_.size())};
-    for (size_t i = 0; i < rays_.size(); ++i) l.values[i] = static_cast<float>(rays_[i].*kind);
-    image.layers.push_back(std::move(l));
+  const auto add_layer = [&](std::string name, auto value_of) {
+    ImageLayer layer{std::move(name), std::vector<float>(colour_.size())};
+    for (size_t i = 0; i < colour_.size(); ++i) layer.values[i] = static_cast<float>(value_of(i));
+    image.layers.push_back(std::move(layer));
   };
-  layer("rays.camera", &RayCounts::camera);
-  layer("rays.shadow", &RayCounts::shadow);
-  layer("rays.reflection", &RayCounts::reflection);
-  layer("rays.refraction", &RayCounts::refraction);
-  ImageLayer total{"rays.total", std::vector<float>(rays_.size())};
-  for (size_t i = 0; i < rays_.size(); ++i) total.values[i] = static_cast<float>(rays_[i].total());
-  image.layers.push_back(std::move(total));
+  add_layer("rays.camera", [&](size_t i) { return rays_[i].camera; });
+  add_layer("rays.shadow", [&](size_t i) { return rays_[i].shadow; });
+  add_layer("rays.reflection", [&](size_t i) { return rays_[i].reflection; });
+  add_layer("rays.refraction", [&](size_t i) { return rays_[i].refraction; });
+  add_layer("rays.total", [&](size_t i) { return rays_[i].total(); });
+  for (Effect e : kAllEffects) {
+    const auto& counts = effects_[static_cast<int>(e)];
+    if (counts.empty()) continue;
+    add_layer(fmt::format("effect.{}.rays", EffectName(e)),
+              [&](size_t i) { return counts[i].rays; });
+  }
   return image;
 }
 

@@ -1,9 +1,11 @@
 #pragma once
-// The film: the colour of every pixel and, next to it, the rays each pixel cost, by kind.
+// The film: the colour of every pixel and, next to it, what each pixel cost: rays by kind
+// and, for the effects asked for, per-effect counts (the heatmaps' data).
 
 #include <adaptrace/image.h>
 #include <adaptrace/ray_counts.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -13,8 +15,8 @@ namespace adaptrace {
 constexpr int kMaxImageSide = 32768;
 constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
 
-// Bytes the film and its output copies take per pixel (colour, counts, image, layers).
-size_t FilmBytesPerPixel();
+// Bytes the film and its output copies take per pixel, with `tracked_effects` effects kept.
+size_t FilmBytesPerPixel(int tracked_effects = kEffectCount);
 
 // Refuses (InputError) a size of 0, an absurd size, or one whose buffers would not fit in
 // this machine's memory, before anything is allocated. `what` names the source of the size.
@@ -22,26 +24,32 @@ void CheckImageSize(int width, int height, const std::string& what);
 
 class Film {
  public:
-  Film(int width, int height);
+  // `tracked` says for which effects per-pixel counts are kept.
+  Film(int width, int height, std::array<bool, kEffectCount> tracked = {});
 
   int width() const { return width_; }
   int height() const { return height_; }
-  void Set(int x, int y, const Rgb& colour, const RayCounts& rays) {
-    colour_[Index(x, y)] = colour;
-    rays_[Index(x, y)] = rays;
-  }
+  void Set(int x, int y, const Rgb& colour, const PixelCounts& counts);
+
   const Rgb& colour(int x, int y) const { return colour_[Index(x, y)]; }
-  const RayCounts& rays(int x, int y) const { return rays_[Index(x, y)]; }
+  const BasicRayCounts<uint32_t>& rays(int x, int y) const { return rays_[Index(x, y)]; }
+  bool tracks(Effect e) const { return !effects_[static_cast<int>(e)].empty(); }
+  // Per-pixel counts of a tracked effect.
+  const BasicEffectCounts<uint32_t>& effect(Effect e, int x, int y) const {
+    return effects_[static_cast<int>(e)][Index(x, y)];
+  }
 
   RayCounts TotalRays() const;
-  // Colour plus one layer per ray kind ("rays.camera", "rays.shadow", ...).
+  // Colour plus one layer per ray kind ("rays.camera", ...) and per tracked effect
+  // ("effect.aa.rays", ...).
   Image ToImage() const;
 
  private:
   size_t Index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
   int width_, height_;
   std::vector<Rgb> colour_;
-  std::vector<RayCounts> rays_;
+  std::vector<BasicRayCounts<uint32_t>> rays_;
+  std::array<std::vector<BasicEffectCounts<uint32_t>>, kEffectCount> effects_;
 };
 
 }  // namespace adaptrace

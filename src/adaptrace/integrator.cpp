@@ -1,13 +1,10 @@
+#include <adaptrace/dielectric.h>
 #include <adaptrace/integrator.h>
-#include <adaptrace/lights.h>
 #include <adaptrace/materials.h>
+#include <adaptrace/sample_streams.h>
+#include <adaptrace/sampling.h>
 
 namespace adaptrace {
-
-namespace {
-// Shadow rays stop just short of the point they aim at, so they do not hit the light itself.
-constexpr float kShadowRayEnd = 1.0f - 1e-4f;
-}  // namespace
 
 Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& direction) {
   const float scale = 1e-4f * (1.0f + MaxAbsComponent(point));
@@ -15,14 +12,18 @@ Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& dir
   return Dot(direction, face_normal) >= 0 ? point + offset : point - offset;
 }
 
-Rgb Integrator::Li(const Ray& ray, int depth, const RandomStream& random, RayCounts& counts) const {
+Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
+    : scene_(scene), settings_(settings), direct_(scene, settings.shadows) {}
+
+Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& random,
+                   PixelCounts& counts) const {
   SurfaceHit hit;
   const bool found = scene_.accelerator().Intersect(ray, &hit);
-  return Shade(ray, found ? &hit : nullptr, depth, random, counts);
+  return Shade(ray, found ? &hit : nullptr, state, random, counts);
 }
 
-Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, int depth, const RandomStream& random,
-                      RayCounts& counts) const {
+Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
+                      const RandomStream& random, PixelCounts& counts) const {
   const SceneDescription& scene = scene_.description();
   if (!hit) return scene.background;
 
@@ -31,73 +32,100 @@ Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, int depth, const Ra
     return Dot(hit->geometric_normal, wo) > 0 ? scene.quad_lights[hit->light].radiance : Rgb(0.0f);
   }
   // Surfaces are two-sided: shade with the normals turned towards the viewer.
-  const Vec3 face_normal = Dot(hit->geometric_normal, wo) >= 0 ? hit->geometric_normal
-                                                                : -hit->geometric_normal;
+  const Vec3 face_normal =
+      Dot(hit->geometric_normal, wo) >= 0 ? hit->geometric_normal : -hit->geometric_normal;
   Vec3 n = hit->shading_normal;
   if (Dot(n, face_normal) < 0) n = -n;
 
   const Material& m = scene_.material(hit->material);
+  const ShadingPoint sp{hit->point, n,  OffsetRayOrigin(hit->point, face_normal, face_normal),
+                        wo,         &m, ray.time};
   Rgb radiance = m.emission + m.diffuse * scene.ambient;
-  const Vec3 origin = OffsetRayOrigin(hit->point, face_normal, face_normal);
-  radiance += DirectLight(*hit, m, n, wo, origin, counts);
+  radiance += direct_.Estimate(sp, random, counts);
 
-  if (IsMirror(m) && depth < scene.max_depth) {
-    Ray reflected;
-    reflected.direction = Normalize(Reflect(-wo, n));
-    reflected.origin = OffsetRayOrigin(hit->point, face_normal, reflected.direction);
-    reflected.time = ray.time;
-    ++counts.reflection;
-    radiance += m.reflective * Li(reflected, depth + 1, random.Child(depth + 1), counts);
+  if (state.depth >= scene.max_depth) return radiance;
+  if (MaxComponent(m.transmissive) > 0) {
+    radiance += Dielectric(ray, *hit, sp, state, random, counts);
+  } else if (IsMirror(m)) {
+    radiance += Reflection(ray, sp, face_normal, state, random, counts);
   }
   return radiance;
 }
 
-Rgb Integrator::DirectLight(const SurfaceHit& hit, const Material& m, const Vec3& n, const Vec3& wo,
-                            const Vec3& origin, RayCounts& counts) const {
-  const SceneDescription& scene = scene_.description();
-  const Accelerator& accelerator = scene_.accelerator();
-  const bool specular = HasSpecularLobe(m);
-  const Rgb diffuse_brdf = m.diffuse / kPi;
+Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+                           const PathState& state, const RandomStream& random,
+                           PixelCounts& counts) const {
+  const Material& m = *sp.material;
+  if (m.roughness > 0 && settings_.glossy.method != Method::kOff)
+    return Glossy(ray, sp, face_normal, state, random, counts);
+  // Perfect mirror (also a rough material when glossy reflection is off).
+  Ray reflected;
+  reflected.direction = Normalize(Reflect(-sp.wo, sp.normal));
+  if (Dot(reflected.direction, face_normal) <= 0)
+    reflected.direction = Reflect(-sp.wo, face_normal);
+  reflected.origin = OffsetRayOrigin(sp.point, face_normal, reflected.direction);
+  reflected.time = ray.time;
+  ++counts.rays.reflection;
+  if (m.roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
+  const PathState next{state.depth + 1, state.glossy_branched};
+  return m.reflective * Li(reflected, next, random.Child(streams::kBounce), counts);
+}
+
+Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+                       const PathState& state, const RandomStream& random,
+                       PixelCounts& counts) const {
+  const Material& m = *sp.material;
+  const Vec3 mirror = Normalize(Reflect(-sp.wo, sp.normal));
+  const float exponent = GlossyExponent(m.roughness);
+  const RandomStream lobe = random.Child(streams::kGlossy);
+  const int n = state.glossy_branched ? 1 : settings_.glossy.rays;
+  const PathState next{state.depth + 1, true};
+  Rgb sum(0.0f);
+  for (int k = 0; k < n; ++k) {
+    Ray reflected;
+    reflected.direction = SamplePhongLobe(mirror, exponent, lobe.Uniform2D(k));
+    // A lobe sample below the surface is mirrored back above it: keeps the lobe's full
+    // energy (the white furnace integrates to kr) without rejecting samples.
+    const float below = Dot(reflected.direction, face_normal);
+    if (below < 0) reflected.direction = reflected.direction - face_normal * (2 * below);
+    reflected.origin = OffsetRayOrigin(sp.point, face_normal, reflected.direction);
+    reflected.time = ray.time;
+    ++counts.rays.reflection;
+    sum += Li(reflected, next, random.Child(streams::kGlossyPath + k), counts);
+  }
+  if (!state.glossy_branched)
+    counts.effect(Effect::kGlossy).AddPoint(static_cast<uint32_t>(n), false);
+  return m.reflective * sum / static_cast<float>(n);
+}
+
+Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
+                           const PathState& state, const RandomStream& random,
+                           PixelCounts& counts) const {
+  const Material& m = *sp.material;
+  const Vec3 d = Normalize(ray.direction);
+  // Entering when the ray meets the outward geometric normal head-on.
+  const bool entering = Dot(d, hit.geometric_normal) < 0;
+  const Vec3 facing = entering ? hit.geometric_normal : -hit.geometric_normal;
+  const float eta = entering ? 1.0f / m.ior : m.ior;
+  const float fresnel = FresnelDielectric(-Dot(d, facing), eta);
+  const PathState next{state.depth + 1, state.glossy_branched};
   Rgb radiance(0.0f);
 
-  auto visible = [&](const Vec3& target) {
-    Ray shadow;
-    shadow.origin = origin;
-    shadow.direction = target - origin;
-    shadow.tmax = kShadowRayEnd;
-    ++counts.shadow;
-    return !accelerator.Occluded(shadow);
-  };
+  Ray reflected;
+  reflected.direction = Reflect(d, facing);
+  reflected.origin = OffsetRayOrigin(hit.point, facing, reflected.direction);
+  reflected.time = ray.time;
+  ++counts.rays.reflection;
+  radiance += Rgb(fresnel) * Li(reflected, next, random.Child(streams::kReflectionBranch), counts);
 
-  for (const PointLight& light : scene.point_lights) {
-    const Vec3 to_light = light.position - hit.point;
-    const float distance2 = Dot(to_light, to_light);
-    const Vec3 wi = to_light / std::sqrt(distance2);
-    const float cos_theta = Dot(n, wi);
-    if (cos_theta <= 0 || !visible(light.position)) continue;
-    Rgb brdf = diffuse_brdf;
-    if (specular) brdf += BlinnPhongSpecular(m, n, wo, wi);
-    radiance += brdf * light.intensity * (cos_theta / distance2);
-  }
-
-  // The paper's "perfect shadows": one shadow ray to the light's centre decides visibility
-  // of the whole light. The diffuse term uses the exact unoccluded irradiance; the
-  // specular lobe is evaluated towards the centre as for a small light.
-  for (const QuadLight& light : scene.quad_lights) {
-    if (!QuadLightReaches(light, hit.point, n)) continue;
-    const Vec3 centre = light.Centre();
-    if (!visible(centre)) continue;
-    radiance += diffuse_brdf * QuadLightIrradiance(light, hit.point, n);
-    if (specular) {
-      const Vec3 to_light = centre - hit.point;
-      const float distance2 = Dot(to_light, to_light);
-      const Vec3 wi = to_light / std::sqrt(distance2);
-      const float cos_light = -Dot(light.Normal(), wi);
-      const float cos_theta = Dot(n, wi);
-      if (cos_light > 0 && cos_theta > 0)
-        radiance += BlinnPhongSpecular(m, n, wo, wi) * light.radiance *
-                    (light.Area() * cos_light * cos_theta / distance2);
-    }
+  if (const auto refracted = Refract(d, facing, eta); refracted && fresnel < 1) {
+    Ray transmitted;
+    transmitted.direction = *refracted;
+    transmitted.origin = OffsetRayOrigin(hit.point, facing, transmitted.direction);
+    transmitted.time = ray.time;
+    ++counts.rays.refraction;
+    radiance += m.transmissive * (1 - fresnel) *
+                Li(transmitted, next, random.Child(streams::kRefractionBranch), counts);
   }
   return radiance;
 }

@@ -1,36 +1,58 @@
 #pragma once
-// Whitted-style recursive ray tracing: emission, direct light from point and quad lights
-// with shadow rays, perfect mirror reflection up to a maximum depth, background and an
-// optional ambient term.
+// Whitted-style recursive ray tracing with Cook's distributed effects at each shading
+// point: emission, ambient, direct light (direct_lighting.h), mirror or glossy reflection
+// and dielectric refraction, up to a maximum depth.
+//
+// Branching: soft-shadow rays are shot at every shading point. Glossy reflection branches
+// into N rays at the first glossy surface of a path only; deeper glossy bounces follow one
+// lobe sample each, so cost stays N x (shadow rays) rather than growing as N^depth.
 
+#include <adaptrace/direct_lighting.h>
 #include <adaptrace/random.h>
 #include <adaptrace/ray.h>
 #include <adaptrace/ray_counts.h>
+#include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
 
 namespace adaptrace {
 
+// Where on its path a ray is.
+struct PathState {
+  int depth = 0;                 // 0 = camera ray
+  bool glossy_branched = false;  // a glossy surface earlier on this path already branched
+};
+
 class Integrator {
  public:
-  explicit Integrator(const Scene& scene) : scene_(scene) {}
+  Integrator(const Scene& scene, const RenderSettings& settings);
 
-  // Radiance arriving along `ray` (depth 0 = a camera ray).
-  Rgb Li(const Ray& ray, int depth, const RandomStream& random, RayCounts& counts) const;
+  // Radiance arriving along `ray`.
+  Rgb Li(const Ray& ray, const PathState& state, const RandomStream& random,
+         PixelCounts& counts) const;
 
   // The same, when the closest hit of the ray is already known (`hit` null = it escaped),
   // e.g. because camera rays were traced as a packet.
-  Rgb Shade(const Ray& ray, const SurfaceHit* hit, int depth, const RandomStream& random,
-            RayCounts& counts) const;
+  Rgb Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
+            const RandomStream& random, PixelCounts& counts) const;
+
+  const RenderSettings& settings() const { return settings_; }
 
  private:
-  Rgb DirectLight(const SurfaceHit& hit, const Material& m, const Vec3& n, const Vec3& wo,
-                  const Vec3& origin, RayCounts& counts) const;
+  Rgb Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+                 const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+             const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
+                 const PathState& state, const RandomStream& random, PixelCounts& counts) const;
 
   const Scene& scene_;
+  RenderSettings settings_;
+  DirectLighting direct_;
 };
 
 // Where a ray leaving a surface should start so it does not hit the surface it leaves:
-// pushed off along the face normal by an amount that grows with the coordinates.
+// pushed off along the face normal, to the side the ray goes, by an amount that grows with
+// the coordinates (float spacing grows with them).
 Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& direction);
 
 }  // namespace adaptrace

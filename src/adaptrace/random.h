@@ -49,8 +49,8 @@ class RandomStream {
 
 // The stream of one pixel for one render seed.
 constexpr RandomStream PixelStream(uint64_t seed, int x, int y) {
-  return RandomStream(HashCombine(HashCombine(seed, static_cast<uint64_t>(x)),
-                                  static_cast<uint64_t>(y)));
+  return RandomStream(
+      HashCombine(HashCombine(seed, static_cast<uint64_t>(x)), static_cast<uint64_t>(y)));
 }
 
 }  // namespace adaptrace

@@ -1,12 +1,15 @@
 #include <adaptrace/integrator.h>
+#include <adaptrace/pixel_sampler.h>
 #include <adaptrace/progress.h>
 #include <adaptrace/renderer.h>
+#include <adaptrace/sample_streams.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <array>
 #include <chrono>
+#include <mutex>
 
 namespace adaptrace {
 
@@ -24,61 +27,130 @@ std::vector<Tile> MakeTiles(int width, int height, int size) {
   return tiles;
 }
 
-// One tile: camera rays through pixel centres, traced 8 at a time as an Embree packet
-// (they are coherent), then each hit shaded on its own.
-void RenderTile(const Scene& scene, const Integrator& integrator, const RenderOptions& options,
-                const Tile& tile, Film& film, ProgressReporter& progress) {
-  constexpr int kPacket = Accelerator::kPacketSize;
-  std::array<Ray, kPacket> rays;
-  std::array<SurfaceHit, kPacket> hits;
-  bool found[kPacket];
-  uint64_t tile_rays = 0;
-  for (int y = tile.y0; y < tile.y1; ++y) {
-    for (int x_start = tile.x0; x_start < tile.x1; x_start += kPacket) {
-      const int count = std::min(kPacket, tile.x1 - x_start);
-      for (int i = 0; i < count; ++i) {
-        CameraSample sample;
-        sample.film = {static_cast<float>(x_start + i) + 0.5f, static_cast<float>(y) + 0.5f};
-        rays[i] = scene.camera().GenerateRay(sample);
-      }
-      scene.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
-      for (int i = 0; i < count; ++i) {
-        const int x = x_start + i;
-        RayCounts counts;
-        counts.camera = 1;
-        const Rgb colour = integrator.Shade(rays[i], found[i] ? &hits[i] : nullptr, 0,
-                                            PixelStream(options.seed, x, y), counts);
-        film.Set(x, y, colour, counts);
-        tile_rays += counts.total();
-      }
-    }
+constexpr int kPacket = Accelerator::kPacketSize;
+
+class TileRenderer {
+ public:
+  TileRenderer(const Scene& scene, const RenderOptions& options)
+      : scene_(scene),
+        options_(options),
+        integrator_(scene, options.settings),
+        sampler_(options.settings) {}
+
+  // Renders one tile into the film; returns its counts.
+  RenderCounts Render(const Tile& tile, Film& film) const {
+    RenderCounts totals;
+    if (sampler_.samples_per_pixel() == 1)
+      RenderOneSamplePerPixel(tile, film, totals);
+    else
+      for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+          PixelCounts counts;
+          const Rgb colour = EstimatePixel(x, y, counts);
+          film.Set(x, y, colour, counts);
+          totals += counts;
+        }
+    return totals;
   }
-  progress.Add(static_cast<uint64_t>(tile.x1 - tile.x0) * (tile.y1 - tile.y0), tile_rays);
+
+ private:
+  static void CountPixelEffects(PixelCounts& counts, uint32_t camera_rays) {
+    for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+      counts.effect(e).AddPoint(camera_rays, false);
+  }
+
+  // One camera ray per pixel: packets run along the row, across pixels.
+  void RenderOneSamplePerPixel(const Tile& tile, Film& film, RenderCounts& totals) const {
+    std::array<Ray, kPacket> rays;
+    std::array<SurfaceHit, kPacket> hits;
+    bool found[kPacket];
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x_start = tile.x0; x_start < tile.x1; x_start += kPacket) {
+        const int count = std::min(kPacket, tile.x1 - x_start);
+        for (int i = 0; i < count; ++i) {
+          const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
+          rays[i] = scene_.camera().GenerateRay(sampler_.Sample(x_start + i, y, 0, pixel));
+        }
+        scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
+        for (int i = 0; i < count; ++i) {
+          const int x = x_start + i;
+          PixelCounts counts;
+          counts.rays.camera = 1;
+          CountPixelEffects(counts, 1);
+          const RandomStream path = PixelStream(options_.seed, x, y).Child(streams::kPath);
+          const Rgb colour =
+              integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {}, path, counts);
+          film.Set(x, y, colour, counts);
+          totals += counts;
+        }
+      }
+  }
+
+  // N camera samples of one pixel, traced in packets of 8 and averaged.
+  Rgb EstimatePixel(int x, int y, PixelCounts& counts) const {
+    const RandomStream pixel = PixelStream(options_.seed, x, y);
+    const int n = sampler_.samples_per_pixel();
+    std::array<Ray, kPacket> rays;
+    std::array<SurfaceHit, kPacket> hits;
+    bool found[kPacket];
+    Rgb sum(0.0f);
+    for (int j0 = 0; j0 < n; j0 += kPacket) {
+      const int count = std::min(kPacket, n - j0);
+      for (int i = 0; i < count; ++i)
+        rays[i] = scene_.camera().GenerateRay(sampler_.Sample(x, y, j0 + i, pixel));
+      scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
+      for (int i = 0; i < count; ++i)
+        sum += integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {},
+                                 pixel.Child(streams::kPath + j0 + i), counts);
+    }
+    counts.rays.camera += static_cast<uint32_t>(n);
+    CountPixelEffects(counts, static_cast<uint32_t>(n));
+    return sum / static_cast<float>(n);
+  }
+
+  const Scene& scene_;
+  const RenderOptions& options_;
+  Integrator integrator_;
+  PixelSampler sampler_;
+};
+
+std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
+  std::array<bool, kEffectCount> tracked{};
+  for (Effect e : kAllEffects) tracked[static_cast<int>(e)] = settings[e].method != Method::kOff;
+  return tracked;
 }
 
 }  // namespace
 
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int width = scene.camera().width(), height = scene.camera().height();
-  RenderResult result{Film(width, height), {}, 0, 0};
+  RenderResult result{Film(width, height, TrackedEffects(options.settings)), {}, 0, 0};
   const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
-  const Integrator integrator(scene);
+  const TileRenderer renderer(scene, options);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   result.threads = threads;
+  std::mutex totals_mutex;
 
   const auto start = std::chrono::steady_clock::now();
   {
-    ProgressReporter progress("render", static_cast<uint64_t>(width) * height, options.show_progress);
+    ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
+                              options.show_progress);
     tbb::task_arena arena(threads);
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const auto& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i)
-          RenderTile(scene, integrator, options, tiles[i], result.film, progress);
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const Tile& tile = tiles[i];
+          const RenderCounts counts = renderer.Render(tile, result.film);
+          progress.Add(static_cast<uint64_t>(tile.x1 - tile.x0) * (tile.y1 - tile.y0),
+                       counts.rays.total());
+          // Integer sums: the order tiles finish in cannot change the totals.
+          std::lock_guard lock(totals_mutex);
+          result.counts += counts;
+        }
       });
     });
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.rays = result.film.TotalRays();
   return result;
 }
 

@@ -4,6 +4,7 @@
 // for any thread count and tile order.
 
 #include <adaptrace/film.h>
+#include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
 
 #include <cstdint>
@@ -11,7 +12,8 @@
 namespace adaptrace {
 
 struct RenderOptions {
-  int threads = 0;  // 0 = all hardware threads
+  RenderSettings settings;  // how each distributed effect is sampled
+  int threads = 0;          // 0 = all hardware threads
   int tile_size = 16;
   uint64_t seed = 0;
   bool show_progress = false;
@@ -19,9 +21,10 @@ struct RenderOptions {
 
 struct RenderResult {
   Film film;
-  RayCounts rays;       // totals, summed from the film
+  RenderCounts counts;  // totals: rays by kind, and per effect
   double seconds = 0;   // wall time of the render itself (not scene loading)
   int threads = 0;      // threads actually used
+  const RayCounts& rays() const { return counts.rays; }
 };
 
 RenderResult Render(const Scene& scene, const RenderOptions& options);

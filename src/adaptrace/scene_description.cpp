@@ -8,9 +8,12 @@ Vec3 RotateAboutAxis(const Vec3& p, int axis, float degrees) {
   const float radians = degrees * kPi / 180.0f;
   const float c = std::cos(radians), s = std::sin(radians);
   switch (axis) {
-    case 0: return {p.x, c * p.y - s * p.z, s * p.y + c * p.z};
-    case 1: return {c * p.x + s * p.z, p.y, -s * p.x + c * p.z};
-    default: return {c * p.x - s * p.y, s * p.x + c * p.y, p.z};
+    case 0:
+      return {p.x, c * p.y - s * p.z, s * p.y + c * p.z};
+    case 1:
+      return {c * p.x + s * p.z, p.y, -s * p.x + c * p.z};
+    default:
+      return {c * p.x - s * p.y, s * p.x + c * p.y, p.z};
   }
 }
 }  // namespace

@@ -15,12 +15,12 @@ namespace adaptrace {
 // glossy (roughness) and dielectric (transmission) extensions.
 struct Material {
   std::string name;
-  Rgb diffuse{0.5f};    // Lambertian albedo kd
-  Rgb specular{0.0f};   // Blinn-Phong ks
-  float shininess = 0;  // Blinn-Phong exponent
-  Rgb reflective{0.0f};  // perfect-mirror reflectance kr
-  Rgb emission{0.0f};    // emitted radiance
-  float roughness = 0;   // 0 = perfect mirror; > 0 blurs reflections (glossy)
+  Rgb diffuse{0.5f};       // Lambertian albedo kd
+  Rgb specular{0.0f};      // Blinn-Phong ks
+  float shininess = 0;     // Blinn-Phong exponent
+  Rgb reflective{0.0f};    // perfect-mirror reflectance kr
+  Rgb emission{0.0f};      // emitted radiance
+  float roughness = 0;     // 0 = perfect mirror; > 0 blurs reflections (glossy)
   Rgb transmissive{0.0f};  // dielectric transmittance (refraction)
   float ior = 1.5f;
 };

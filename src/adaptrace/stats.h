@@ -3,9 +3,9 @@
 // from here. JSON keys are an interface (scripts read them): add, never rename.
 
 #include <adaptrace/renderer.h>
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace adaptrace {
@@ -13,8 +13,9 @@ namespace adaptrace {
 nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOptions& options,
                                const RenderResult& result);
 
-// "640x480 in 0.41 s: 307200 camera + 520311 shadow + 40211 reflection = 867722 rays, 2.1 Mrays/s"
-std::string RenderSummary(const RenderResult& result);
+// "640x480 in 0.41 s on 2 threads: 307200 camera + 520311 shadow = 827511 rays, 2.1 Mrays/s",
+// then a line per effect that is on.
+std::string RenderSummary(const RenderOptions& options, const RenderResult& result);
 
 // Writes text to a temporary file beside `path` and renames it into place.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);

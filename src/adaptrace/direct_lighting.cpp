@@ -1,0 +1,105 @@
+#include <adaptrace/direct_lighting.h>
+#include <adaptrace/lights.h>
+#include <adaptrace/materials.h>
+#include <adaptrace/sample_streams.h>
+
+namespace adaptrace {
+
+DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
+    : scene_(scene), shadows_(shadows) {}
+
+namespace {
+bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& target, float time,
+             PixelCounts& counts) {
+  Ray shadow;
+  shadow.origin = origin;
+  shadow.direction = target - origin;
+  shadow.tmax = kShadowRayEnd;
+  shadow.time = time;
+  ++counts.rays.shadow;
+  return !accelerator.Occluded(shadow);
+}
+}  // namespace
+
+Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
+                             PixelCounts& counts) const {
+  Rgb radiance = PointLights(sp, counts);
+  const auto& lights = scene_.description().quad_lights;
+  for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
+    if (!QuadLightReaches(lights[i], sp.point, sp.normal)) continue;
+    if (shadows_.method == Method::kOff)
+      radiance += HardQuadLight(i, sp, counts);
+    else
+      radiance += SoftQuadLight(i, sp, path.Child(streams::kShadow + i), counts);
+  }
+  return radiance;
+}
+
+Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) const {
+  const Material& m = *sp.material;
+  const bool specular = HasSpecularLobe(m);
+  Rgb radiance(0.0f);
+  for (const PointLight& light : scene_.description().point_lights) {
+    const Vec3 to_light = light.position - sp.point;
+    const float distance2 = Dot(to_light, to_light);
+    const Vec3 wi = to_light / std::sqrt(distance2);
+    const float cos_theta = Dot(sp.normal, wi);
+    if (cos_theta <= 0) continue;
+    if (!Visible(scene_.accelerator(), sp.origin, light.position, sp.time, counts)) continue;
+    Rgb brdf = m.diffuse / kPi;
+    if (specular) brdf += BlinnPhongSpecular(m, sp.normal, sp.wo, wi);
+    radiance += brdf * light.intensity * (cos_theta / distance2);
+  }
+  return radiance;
+}
+
+// The paper's "perfect shadows": the light's centre decides the visibility of all of it.
+Rgb DirectLighting::HardQuadLight(int index, const ShadingPoint& sp, PixelCounts& counts) const {
+  const LightSampleSums sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
+  counts.effect(Effect::kShadows).AddPoint(1, false);
+  return QuadLightRadiance(index, sp, sums);
+}
+
+Rgb DirectLighting::SoftQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
+                                  PixelCounts& counts) const {
+  const int n = shadows_.rays;
+  LightSampleSums sums;
+  for (int k = 0; k < n; ++k)
+    sums += SampleQuadLight(index, sp, random.Uniform2D(k), false, counts);
+  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(n), false);
+  return QuadLightRadiance(index, sp, sums);
+}
+
+LightSampleSums DirectLighting::SampleQuadLight(int index, const ShadingPoint& sp, Vec2 st,
+                                                bool assume_visible, PixelCounts& counts) const {
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const Vec3 target = QuadLightPoint(light, st.x, st.y);
+  const Vec3 to_light = target - sp.point;
+  const float distance2 = Dot(to_light, to_light);
+  const Vec3 wi = to_light / std::sqrt(distance2);
+  const float cos_theta = std::max(0.0f, Dot(sp.normal, wi));
+  const float cos_light = std::max(0.0f, -Dot(light.Normal(), wi));
+  LightSampleSums sums;
+  sums.count = 1;
+  sums.total_weight = cos_theta * cos_light / distance2;
+  const bool visible =
+      assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time, counts);
+  if (!visible || sums.total_weight <= 0) return sums;
+  sums.visible_weight = sums.total_weight;
+  if (HasSpecularLobe(*sp.material))
+    sums.specular =
+        BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, wi) * light.radiance * sums.total_weight;
+  return sums;
+}
+
+Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,
+                                      const LightSampleSums& sums) const {
+  if (sums.count == 0 || sums.visible_weight <= 0) return Rgb(0.0f);
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const float visible_fraction = sums.visible_weight / sums.total_weight;
+  const Rgb diffuse = sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal) *
+                      visible_fraction;
+  return diffuse + sums.specular * (light.Area() / static_cast<float>(sums.count));
+}
+
+}  // namespace adaptrace

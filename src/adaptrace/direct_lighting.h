@@ -1,0 +1,70 @@
+#pragma once
+// Direct light at a shading point: point lights with one shadow ray each, quad lights
+// either as the paper's "perfect shadows" (one ray to the centre) or with N shadow rays to
+// random points of the light (soft shadows).
+//
+// Radiometry: the diffuse term always uses the light's exact unoccluded irradiance
+// (QuadLightIrradiance); shadow rays only estimate the visible fraction of it, weighted by
+// the irradiance integrand g = cos(theta) cos(theta_light) / r^2:
+//     diffuse  = kd / pi * E_exact * (sum_k V_k g_k) / (sum_k g_k)
+//     specular = A / N * sum_k f_s(w_k) L V_k g_k
+// so a point known to be fully lit gets the exact, noise-free diffuse contribution, and a
+// point in the umbra gets exactly zero. Both converge to the true integral as N grows.
+
+#include <adaptrace/ray_counts.h>
+#include <adaptrace/render_settings.h>
+#include <adaptrace/scene.h>
+
+namespace adaptrace {
+
+// What direct lighting needs to know about the point being shaded.
+struct ShadingPoint {
+  Vec3 point;
+  Vec3 normal;  // shading normal, turned towards the viewer
+  Vec3 origin;  // where rays leaving the point start (offset against acne)
+  Vec3 wo;      // towards the viewer
+  const Material* material;
+  float time;  // shutter fraction of the ray that found the point
+};
+
+// Sums over shadow samples of one quad light at one point; the estimate follows from them.
+struct LightSampleSums {
+  float visible_weight = 0;  // sum of V_k g_k
+  float total_weight = 0;    // sum of g_k
+  Rgb specular{0.0f};        // sum of f_s(w_k) L V_k g_k
+  int count = 0;
+
+  LightSampleSums& operator+=(const LightSampleSums& o) {
+    visible_weight += o.visible_weight, total_weight += o.total_weight;
+    specular += o.specular, count += o.count;
+    return *this;
+  }
+};
+
+class DirectLighting {
+ public:
+  DirectLighting(const Scene& scene, const EffectSettings& shadows);
+
+  Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
+
+  // One shadow sample of quad light `light` at light parameters (s, t); traces a shadow ray
+  // unless `assume_visible`. Public for the tests and the adaptive methods.
+  LightSampleSums SampleQuadLight(int light, const ShadingPoint& sp, Vec2 st, bool assume_visible,
+                                  PixelCounts& counts) const;
+  // Radiance from the sums: the formulas above.
+  Rgb QuadLightRadiance(int light, const ShadingPoint& sp, const LightSampleSums& sums) const;
+
+ private:
+  Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
+  Rgb HardQuadLight(int light, const ShadingPoint& sp, PixelCounts& counts) const;
+  Rgb SoftQuadLight(int light, const ShadingPoint& sp, const RandomStream& random,
+                    PixelCounts& counts) const;
+
+  const Scene& scene_;
+  EffectSettings shadows_;
+};
+
+// Shadow rays stop just short of the point they aim at, so they do not hit the light itself.
+inline constexpr float kShadowRayEnd = 1.0f - 1e-4f;
+
+}  // namespace adaptrace

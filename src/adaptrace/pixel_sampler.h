@@ -1,0 +1,31 @@
+#pragma once
+// The camera samples of one pixel. Antialiasing, motion blur and depth of field are all
+// domains of the camera ray, so they nest the way Cook et al. nest them: camera sample j
+// carries film position j, time j and lens point j together. A pixel shoots
+//     N = max(N_aa, N_motion, N_dof)
+// camera rays (an effect that is off counts 1); an effect with fewer samples than N
+// reuses its pattern cyclically (sample j uses that effect's slot j mod N_effect).
+
+#include <adaptrace/camera.h>
+#include <adaptrace/random.h>
+#include <adaptrace/render_settings.h>
+
+namespace adaptrace {
+
+class PixelSampler {
+ public:
+  explicit PixelSampler(const RenderSettings& settings);
+
+  // Camera rays per pixel for uniform methods.
+  int samples_per_pixel() const { return samples_; }
+
+  // Camera sample j of pixel (x, y), whose random stream is `pixel`.
+  CameraSample Sample(int x, int y, int j, const RandomStream& pixel) const;
+
+ private:
+  static int Count(const EffectSettings& e) { return e.method == Method::kOff ? 1 : e.rays; }
+  RenderSettings settings_;
+  int samples_;
+};
+
+}  // namespace adaptrace

@@ -1,0 +1,70 @@
+#pragma once
+// How each distributed effect is sampled: its method, its ray count (the count for uniform
+// methods, the maximum for adaptive ones) and the adaptive parameters. The names are the
+// paper's and are an interface: scene files and CLI flags use them.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace adaptrace {
+
+enum class Effect { kAa, kShadows, kGlossy, kMotion, kDof };
+inline constexpr int kEffectCount = 5;
+inline constexpr Effect kAllEffects[kEffectCount] = {Effect::kAa, Effect::kShadows, Effect::kGlossy,
+                                                     Effect::kMotion, Effect::kDof};
+
+// Every method of every effect. Which are valid for an effect: MethodsOf(effect).
+enum class Method {
+  kOff,         // aa none, shadows hard, glossy mirror, motion none, dof none
+  kUniform,     // N uniformly random samples (motion: N times evenly spread)
+  kStratified,  // aa: N jittered samples on a sqrt(N) x sqrt(N) grid
+  kJittered,    // motion: one random time in each of N equal slices of the shutter
+  kSqm,         // stratified quadrant method (aa, shadows)
+  kFum,         // full uniform method (aa)
+  kTum,         // thresholded uniform method (aa)
+  kFpm,         // full penumbra method (shadows)
+  kTpm,         // thresholded penumbra method (shadows)
+  kAdaptive,    // glossy: 4 test rays then doubling; motion: 5 test times then full N
+};
+
+struct EffectSettings {
+  Method method = Method::kOff;
+  int rays = 256;          // N for uniform methods; the maximum for adaptive ones
+  float eps = 0.05f;       // the paper's epsilon: colour difference that triggers refinement
+  int sqm_depth = 3;       // SQM: levels of quadrant recursion below the first 4 samples
+  bool sqm_reuse = false;  // SQM: keep the parent level's samples (the paper discards them)
+};
+
+struct RenderSettings {
+  EffectSettings aa{Method::kOff, 256, 0.05f};
+  EffectSettings shadows{Method::kOff, 256, 0.01f};
+  EffectSettings glossy{Method::kOff, 256, 0.05f};
+  EffectSettings motion{Method::kOff, 256, 0.01f};
+  EffectSettings dof{Method::kOff, 256, 0.05f};
+
+  EffectSettings& operator[](Effect e);
+  const EffectSettings& operator[](Effect e) const;
+};
+
+// Largest ray count accepted for one effect at one point.
+inline constexpr int kMaxRaysPerPoint = 1 << 20;
+
+// "aa", "shadows", "glossy", "motion", "dof": the keys of scene files, flags and stats.
+std::string_view EffectName(Effect effect);
+// The CLI/scene-file names of an effect's methods, in documentation order, e.g. for aa:
+// none, uniform, stratified, sqm, fum, tum.
+std::vector<std::string_view> MethodNames(Effect effect);
+std::string_view MethodName(Effect effect, Method method);
+// The method called `name` for `effect`, or nothing when the effect has no such method.
+std::optional<Method> ParseMethod(Effect effect, std::string_view name);
+
+bool IsAdaptive(Method method);
+
+// Refuses ray counts < 1 or > kMaxRaysPerPoint, negative eps, SQM depths outside 0..8:
+// throws InputError whose message starts with `where`.
+void ValidateEffectSettings(Effect effect, const EffectSettings& settings,
+                            const std::string& where);
+
+}  // namespace adaptrace

@@ -1,0 +1,30 @@
+#pragma once
+// Where samples go in each domain: pixel square, shutter interval, lens, light, lobe.
+// Pure functions of the sample index and its uniform numbers, so they are exactly testable.
+
+#include <adaptrace/random.h>
+#include <adaptrace/vecmath.h>
+
+namespace adaptrace {
+
+// Sample j of n jittered in an (approximately square) grid of n strata over [0,1)^2:
+// cols = round(sqrt(n)), rows = ceil(n / cols); exact strata when n is a square.
+Vec2 StratifiedSample(int j, int n, Vec2 u);
+
+// Motion blur times as fractions of the shutter: sample j of n evenly spread (the midpoint
+// of slice j; the paper's "timestep = exposure / N"), or jittered inside slice j.
+inline float EvenTime(int j, int n) {
+  return (static_cast<float>(j) + 0.5f) / static_cast<float>(n);
+}
+inline float JitteredTime(int j, int n, float u) {
+  return (static_cast<float>(j) + u) / static_cast<float>(n);
+}
+
+// Phong exponent of the glossy lobe for a roughness in (0, 1]: the usual 2 / r^2 - 2.
+float GlossyExponent(float roughness);
+
+// A direction around `axis` (unit) with density proportional to cos^exponent of the angle
+// to it: the normalised Phong lobe, importance-sampled.
+Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u);
+
+}  // namespace adaptrace
