@@ -45,7 +45,7 @@ SceneDescription DefaultScene() {
   scene.quads.push_back({{0.0f, 0.0f, -1.6f}, {1.2f, 0, -0.4f}, {0, 1.6f, 0}, green});
 
   // Square light facing down (edge_u x edge_v points to -y).
-  scene.quad_lights.push_back({{-0.75f, 4.5f, -0.25f}, {1.5f, 0, 0}, {0, 0, 1.5f}, {9, 9, 8.5f}});
+  scene.quad_lights.push_back({{-0.75f, 4.5f, -0.25f}, {1.5f, 0, 0}, {0, 0, 1.5f}, {14, 14, 13}});
   return scene;
 }
 

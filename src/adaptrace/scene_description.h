@@ -2,6 +2,7 @@
 // The scene as plain data: what a scene file, a built-in scene or a test describes.
 // Nothing here knows about Embree; Scene (scene.h) turns this into something renderable.
 
+#include <adaptrace/render_settings.h>
 #include <adaptrace/vecmath.h>
 
 #include <array>
@@ -95,6 +96,7 @@ struct SceneDescription {
   Rgb background{0.0f};
   Rgb ambient{0.0f};  // constant ambient light, added as kd * ambient
   int max_depth = 5;  // reflection recursion depth (camera ray = depth 0)
+  RenderSettings render;  // how each distributed effect is sampled; CLI flags override it
 
   std::vector<Material> materials;
   std::vector<Sphere> spheres;

@@ -1,0 +1,173 @@
+// adaptrace render [SCENE] [-o out.png] [--exr out.exr] [--width W] [--height H]
+//                  [--threads N] [--seed S] [--stats F]
+
+#include <adaptrace/builtin_scenes.h>
+#include <adaptrace/errors.h>
+#include <adaptrace/film.h>
+#include <adaptrace/image_io.h>
+#include <adaptrace/renderer.h>
+#include <adaptrace/scene_source.h>
+#include <adaptrace/stats.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "commands.h"
+
+namespace adaptrace::cli {
+
+namespace {
+
+// The flags of one effect; unset ones leave the scene file's value alone.
+struct EffectFlags {
+  std::optional<std::string> method;
+  std::optional<int> rays;
+  std::optional<float> eps;
+  std::optional<int> sqm_depth;
+  std::optional<bool> sqm_reuse;
+};
+
+struct RenderArguments {
+  std::string scene = std::string(kBuiltinPrefix) + kDefaultBuiltinScene;
+  std::string png = "render.png";
+  std::string exr;
+  std::string stats;
+  std::optional<int> width, height;
+  int threads = 0;
+  uint64_t seed = 0;
+  int tile_size = 16;
+  bool quiet = false;
+  std::array<EffectFlags, kEffectCount> effects;
+};
+
+void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
+  for (Effect e : kAllEffects) {
+    const EffectFlags& flags = args.effects[static_cast<int>(e)];
+    EffectSettings& s = settings[e];
+    if (flags.method) s.method = *ParseMethod(e, *flags.method);  // CLI11 checked the name
+    if (flags.rays) s.rays = *flags.rays;
+    if (flags.eps) s.eps = *flags.eps;
+    if (flags.sqm_depth) s.sqm_depth = *flags.sqm_depth;
+    if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
+    ValidateEffectSettings(e, s, "command line");
+  }
+}
+
+// Flag spellings per effect: --shadows picks the method, --shadow-rays its count.
+struct EffectFlagNames {
+  const char* method;
+  const char* prefix;
+};
+constexpr EffectFlagNames kFlagNames[kEffectCount] = {{"--aa", "--aa"},
+                                                      {"--shadows", "--shadow"},
+                                                      {"--glossy", "--glossy"},
+                                                      {"--motion", "--motion"},
+                                                      {"--dof", "--dof"}};
+
+void AddEffectOptions(CLI::App* render, RenderArguments& args) {
+  for (Effect e : kAllEffects) {
+    EffectFlags& flags = args.effects[static_cast<int>(e)];
+    const EffectFlagNames names = kFlagNames[static_cast<int>(e)];
+    const std::string group = fmt::format("Effect: {}", EffectName(e));
+    std::vector<std::string> methods;
+    for (std::string_view m : MethodNames(e)) methods.emplace_back(m);
+    render
+        ->add_option(names.method, flags.method,
+                     fmt::format("{} method: {}", EffectName(e), fmt::join(methods, "|")))
+        ->check(CLI::IsMember(methods))
+        ->group(group);
+    render
+        ->add_option(fmt::format("{}-rays", names.prefix), flags.rays,
+                     "Rays per point: N for uniform methods, the maximum for adaptive ones")
+        ->group(group);
+    if (e == Effect::kDof) continue;
+    render
+        ->add_option(fmt::format("{}-eps", names.prefix), flags.eps,
+                     "Adaptive threshold: max channel difference in linear RGB")
+        ->group(group);
+    if (e == Effect::kAa || e == Effect::kShadows) {
+      render
+          ->add_option(fmt::format("{}-sqm-depth", names.prefix), flags.sqm_depth,
+                       "SQM: quadrant recursion levels below the first 4 samples")
+          ->group(group);
+      render
+          ->add_option(fmt::format("{}-sqm-reuse", names.prefix), flags.sqm_reuse,
+                       "SQM: keep parent samples (true) or discard them as the paper (false)")
+          ->group(group);
+    }
+  }
+}
+
+void RunRender(const RenderArguments& args) {
+  SceneDescription description = LoadSceneSource(args.scene);
+  if (args.width) description.image.width = *args.width;
+  if (args.height) description.image.height = *args.height;
+  ApplyEffectFlags(args, description.render);
+  CheckImageSize(description.image.width, description.image.height, description.name);
+
+  // Refuse unwritable outputs before spending minutes on the render.
+  if (!args.png.empty()) CheckWritable(args.png);
+  if (!args.exr.empty()) CheckWritable(args.exr);
+  if (!args.stats.empty()) CheckWritable(args.stats);
+
+  const Scene scene(std::move(description));
+  RenderOptions options;
+  options.settings = scene.description().render;
+  options.threads = args.threads;
+  options.seed = args.seed;
+  options.tile_size = args.tile_size;
+  options.show_progress = !args.quiet;
+  const RenderResult result = Render(scene, options);
+
+  const Image image = result.film.ToImage();
+  if (!args.png.empty()) WritePng(args.png, image);
+  if (!args.exr.empty()) WriteExr(args.exr, image);
+  if (!args.stats.empty())
+    WriteFileAtomically(args.stats,
+                        RenderStatsJson(scene.description(), options, result).dump(2) + "\n");
+
+  if (!args.quiet) {
+    fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
+    for (const std::string& path : {args.png, args.exr, args.stats})
+      if (!path.empty()) fmt::print("adaptrace: wrote {}\n", path);
+  }
+}
+
+}  // namespace
+
+Command AddRenderCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderArguments>();
+  CLI::App* render = app.add_subcommand("render", "Render a scene file or a built-in scene");
+  render->footer(
+      "Examples:\n"
+      "  adaptrace render                           built-in default scene -> render.png\n"
+      "  adaptrace render builtin:default --width 1280 --height 960 -o big.png\n"
+      "  adaptrace render scene.json -o out.png --exr out.exr --stats stats.json\n"
+      "  adaptrace render scene.json --threads 1 --seed 7\n"
+      "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
+      "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
+      "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
+  render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();
+  render->add_option("-o,--output", args->png, "PNG output (8-bit sRGB); empty to skip")
+      ->capture_default_str();
+  render->add_option("--exr", args->exr, "Also write linear float OpenEXR with ray-count layers");
+  render->add_option("--width", args->width, "Image width in pixels (overrides the scene)");
+  render->add_option("--height", args->height, "Image height in pixels (overrides the scene)");
+  render->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  render->add_option("--seed", args->seed, "Random seed: same seed, same image")
+      ->capture_default_str();
+  render->add_option("--tile-size", args->tile_size, "Tile side in pixels")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  render->add_option("--stats", args->stats, "Write render statistics as JSON");
+  render->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary");
+  AddEffectOptions(render, *args);
+  return {render, [args] { RunRender(*args); }};
+}
+
+}  // namespace adaptrace::cli
