@@ -52,8 +52,8 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
     if (flags.eps) s.eps = *flags.eps;
     if (flags.sqm_depth) s.sqm_depth = *flags.sqm_depth;
     if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
-    ValidateEffectSettings(e, s, "command line");
   }
+  ValidateRenderSettings(settings, "command line");
 }
 
 // Flag spellings per effect: --shadows picks the method, --shadow-rays its count.

@@ -1,3 +1,4 @@
+#include <adaptrace/adaptive.h>
 #include <adaptrace/direct_lighting.h>
 #include <adaptrace/lights.h>
 #include <adaptrace/materials.h>
@@ -60,13 +61,94 @@ Rgb DirectLighting::HardQuadLight(int index, const ShadingPoint& sp, PixelCounts
   return QuadLightRadiance(index, sp, sums);
 }
 
+void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
+                                       const RandomStream& random, int begin, int end,
+                                       bool assume_visible, LightSampleSums& sums,
+                                       PixelCounts& counts) const {
+  for (int k = begin; k < end; ++k)
+    sums += SampleQuadLight(index, sp, random.Uniform2D(k), assume_visible, counts);
+}
+
 Rgb DirectLighting::SoftQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
                                   PixelCounts& counts) const {
+  switch (shadows_.method) {
+    case Method::kFpm:
+    case Method::kTpm:
+      return PenumbraMethod(index, sp, random, counts);
+    case Method::kSqm:
+      return QuadrantMethod(index, sp, random, counts);
+    default:
+      break;
+  }
   const int n = shadows_.rays;
   LightSampleSums sums;
-  for (int k = 0; k < n; ++k)
-    sums += SampleQuadLight(index, sp, random.Uniform2D(k), false, counts);
+  AddUniformSamples(index, sp, random, 0, n, false, sums, counts);
   counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(n), false);
+  return QuadLightRadiance(index, sp, sums);
+}
+
+Rgb DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp, const RandomStream& random,
+                                   PixelCounts& counts) const {
+  const QuadLight& light = scene_.description().quad_lights[index];
+  int corners_visible = 0;
+  for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}})
+    corners_visible += Visible(scene_.accelerator(), sp.origin, QuadLightPoint(light, st.x, st.y),
+                               sp.time, counts);
+  const int n = shadows_.rays;
+  LightSampleSums sums;
+  if (corners_visible == 0) {  // umbra
+    counts.effect(Effect::kShadows).AddPoint(4, false);
+    return Rgb(0.0f);
+  }
+  if (corners_visible == 4) {  // fully lit: the light's whole contribution, no more rays
+    AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+    counts.effect(Effect::kShadows).AddPoint(4, false);
+    return QuadLightRadiance(index, sp, sums);
+  }
+  int drawn = n;
+  if (shadows_.method == Method::kFpm) {
+    AddUniformSamples(index, sp, random, 0, n, false, sums, counts);
+  } else {
+    drawn = std::min(4, n);
+    AddUniformSamples(index, sp, random, 0, drawn, false, sums, counts);
+    drawn = RefineByDoubling(
+        drawn, n, shadows_.eps,
+        [&](int begin, int end) {
+          AddUniformSamples(index, sp, random, begin, end, false, sums, counts);
+        },
+        [&] { return QuadLightRadiance(index, sp, sums); });
+  }
+  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(4 + drawn), true);
+  return QuadLightRadiance(index, sp, sums);
+}
+
+Rgb DirectLighting::QuadrantMethod(int index, const ShadingPoint& sp, const RandomStream& random,
+                                   PixelCounts& counts) const {
+  struct LightDomain {
+    using Value = LightSampleSums;
+    const DirectLighting& lighting;
+    int index;
+    const ShadingPoint& sp;
+    PixelCounts& counts;
+    LightSampleSums Sample(uint64_t, Vec2 st) {
+      return lighting.SampleQuadLight(index, sp, st, false, counts);
+    }
+    Rgb Colour(const LightSampleSums& sums) const {
+      return lighting.QuadLightRadiance(index, sp, sums);
+    }
+    static LightSampleSums Average(const std::array<LightSampleSums, 4>& v) {
+      LightSampleSums sum = v[0];
+      sum += v[1];
+      sum += v[2];
+      sum += v[3];
+      return sum * 0.25f;
+    }
+  } domain{*this, index, sp, counts};
+  const SqmSettings sqm{shadows_.sqm_depth, shadows_.sqm_reuse, shadows_.eps};
+  SqmResult result;
+  const LightSampleSums sums =
+      StratifiedQuadrants<LightDomain>(domain, sqm, random).Estimate(&result);
+  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(result.samples), result.refined);
   return QuadLightRadiance(index, sp, sums);
 }
 
@@ -94,12 +176,12 @@ LightSampleSums DirectLighting::SampleQuadLight(int index, const ShadingPoint& s
 
 Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,
                                       const LightSampleSums& sums) const {
-  if (sums.count == 0 || sums.visible_weight <= 0) return Rgb(0.0f);
+  if (sums.count <= 0 || sums.visible_weight <= 0) return Rgb(0.0f);
   const QuadLight& light = scene_.description().quad_lights[index];
   const float visible_fraction = sums.visible_weight / sums.total_weight;
   const Rgb diffuse = sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal) *
                       visible_fraction;
-  return diffuse + sums.specular * (light.Area() / static_cast<float>(sums.count));
+  return diffuse + sums.specular * (light.Area() / sums.count);
 }
 
 }  // namespace adaptrace

@@ -10,6 +10,17 @@
 //     specular = A / N * sum_k f_s(w_k) L V_k g_k
 // so a point known to be fully lit gets the exact, noise-free diffuse contribution, and a
 // point in the umbra gets exactly zero. Both converge to the true integral as N grows.
+//
+// Methods (the paper's names):
+//   hard     one ray to the centre ("perfect shadows")
+//   uniform  N rays to uniformly random points of the light
+//   FPM      rays to the 4 corners: all unblocked = fully lit (the N samples are taken
+//            without rays, so the result equals uniform's wherever uniform sees no
+//            occluder), all blocked = umbra (zero), otherwise the penumbra: the full N
+//   TPM      the corner test, then in the penumbra 4, 8, 16, ... rays until the light's
+//            contribution moves by < eps, or N
+//   SQM      one ray per light quadrant, recursing into quadrants whose contribution
+//            differs from the mean by > eps, to sqm_depth levels
 
 #include <adaptrace/ray_counts.h>
 #include <adaptrace/render_settings.h>
@@ -32,12 +43,15 @@ struct LightSampleSums {
   float visible_weight = 0;  // sum of V_k g_k
   float total_weight = 0;    // sum of g_k
   Rgb specular{0.0f};        // sum of f_s(w_k) L V_k g_k
-  int count = 0;
+  float count = 0;           // samples (SQM averages quadrants, so it need not be whole)
 
   LightSampleSums& operator+=(const LightSampleSums& o) {
     visible_weight += o.visible_weight, total_weight += o.total_weight;
     specular += o.specular, count += o.count;
     return *this;
+  }
+  LightSampleSums operator*(float w) const {
+    return {visible_weight * w, total_weight * w, specular * w, count * w};
   }
 };
 
@@ -59,6 +73,14 @@ class DirectLighting {
   Rgb HardQuadLight(int light, const ShadingPoint& sp, PixelCounts& counts) const;
   Rgb SoftQuadLight(int light, const ShadingPoint& sp, const RandomStream& random,
                     PixelCounts& counts) const;
+  // Samples [begin, end) of the uniform pattern added to `sums`.
+  void AddUniformSamples(int light, const ShadingPoint& sp, const RandomStream& random, int begin,
+                         int end, bool assume_visible, LightSampleSums& sums,
+                         PixelCounts& counts) const;
+  Rgb PenumbraMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                     PixelCounts& counts) const;
+  Rgb QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                     PixelCounts& counts) const;
 
   const Scene& scene_;
   EffectSettings shadows_;

@@ -1,3 +1,4 @@
+#include <adaptrace/adaptive.h>
 #include <adaptrace/dielectric.h>
 #include <adaptrace/integrator.h>
 #include <adaptrace/materials.h>
@@ -78,10 +79,9 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   const Vec3 mirror = Normalize(Reflect(-sp.wo, sp.normal));
   const float exponent = GlossyExponent(m.roughness);
   const RandomStream lobe = random.Child(streams::kGlossy);
-  const int n = state.glossy_branched ? 1 : settings_.glossy.rays;
   const PathState next{state.depth + 1, true};
-  Rgb sum(0.0f);
-  for (int k = 0; k < n; ++k) {
+  // Glossy ray k: lobe sample k, continuing on path stream kGlossyPath + k.
+  const auto trace = [&](int k) {
     Ray reflected;
     reflected.direction = SamplePhongLobe(mirror, exponent, lobe.Uniform2D(k));
     // A lobe sample below the surface is mirrored back above it: keeps the lobe's full
@@ -91,11 +91,33 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     reflected.origin = OffsetRayOrigin(sp.point, face_normal, reflected.direction);
     reflected.time = ray.time;
     ++counts.rays.reflection;
-    sum += Li(reflected, next, random.Child(streams::kGlossyPath + k), counts);
+    return Li(reflected, next, random.Child(streams::kGlossyPath + k), counts);
+  };
+  if (state.glossy_branched) return m.reflective * trace(0);  // deeper: one ray, no branching
+
+  const EffectSettings& glossy = settings_.glossy;
+  Rgb sum(0.0f);
+  int drawn = 0;
+  const auto draw = [&](int begin, int end) {
+    for (int k = begin; k < end; ++k) sum += trace(k);
+    drawn = end;
+  };
+  bool refined = false;
+  if (glossy.method == Method::kAdaptive && glossy.rays > 4) {
+    // The paper's adaptive glossiness: 4 test rays; if any differs from their mean by more
+    // than eps, doubling (8, 16, ...) until the mean moves by less than eps.
+    std::array<Rgb, 4> test;
+    for (int k = 0; k < 4; ++k) sum += test[k] = trace(k);
+    drawn = 4;
+    refined = AnyDiffersFromMean(test, glossy.eps);
+    if (refined)
+      RefineByDoubling(4, glossy.rays, glossy.eps, draw,
+                       [&] { return sum / static_cast<float>(drawn); });
+  } else {
+    draw(0, glossy.rays);
   }
-  if (!state.glossy_branched)
-    counts.effect(Effect::kGlossy).AddPoint(static_cast<uint32_t>(n), false);
-  return m.reflective * sum / static_cast<float>(n);
+  counts.effect(Effect::kGlossy).AddPoint(static_cast<uint32_t>(drawn), refined);
+  return m.reflective * sum / static_cast<float>(drawn);
 }
 
 Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,

@@ -10,26 +10,33 @@ PixelSampler::PixelSampler(const RenderSettings& settings)
     : settings_(settings),
       samples_(std::max({Count(settings.aa), Count(settings.motion), Count(settings.dof)})) {}
 
-CameraSample PixelSampler::Sample(int x, int y, int j, const RandomStream& pixel) const {
-  CameraSample sample;
-  Vec2 offset{0.5f, 0.5f};
+Vec2 PixelSampler::FilmOffset(int j, const RandomStream& pixel) const {
   const EffectSettings& aa = settings_.aa;
-  if (aa.method == Method::kUniform) {
-    offset = pixel.Child(streams::kFilm).Uniform2D(j % aa.rays);
-  } else if (aa.method == Method::kStratified) {
-    offset =
-        StratifiedSample(j % aa.rays, aa.rays, pixel.Child(streams::kFilm).Uniform2D(j % aa.rays));
+  switch (aa.method) {
+    case Method::kUniform:
+      return pixel.Child(streams::kFilm).Uniform2D(j % aa.rays);
+    case Method::kFum:
+    case Method::kTum:
+      return pixel.Child(streams::kFilm).Uniform2D(j);
+    case Method::kStratified:
+      return StratifiedSample(j % aa.rays, aa.rays,
+                              pixel.Child(streams::kFilm).Uniform2D(j % aa.rays));
+    default:
+      return {0.5f, 0.5f};
   }
-  sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
+}
 
+CameraSample PixelSampler::SampleAt(int x, int y, int j, const RandomStream& pixel,
+                                    Vec2 offset) const {
+  CameraSample sample;
+  sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
   const EffectSettings& motion = settings_.motion;
-  if (motion.method == Method::kUniform) {
-    sample.time = EvenTime(j % motion.rays, motion.rays);
+  const int slot = j % motion.rays;
+  if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
+    sample.time = EvenTime(slot, motion.rays);
   } else if (motion.method == Method::kJittered) {
-    const int slot = j % motion.rays;
     sample.time = JitteredTime(slot, motion.rays, pixel.Child(streams::kTime).Uniform(slot));
   }
-
   if (settings_.dof.method == Method::kUniform)
     sample.lens = pixel.Child(streams::kLens).Uniform2D(j % settings_.dof.rays);
   return sample;

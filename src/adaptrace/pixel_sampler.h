@@ -20,7 +20,14 @@ class PixelSampler {
   int samples_per_pixel() const { return samples_; }
 
   // Camera sample j of pixel (x, y), whose random stream is `pixel`.
-  CameraSample Sample(int x, int y, int j, const RandomStream& pixel) const;
+  CameraSample Sample(int x, int y, int j, const RandomStream& pixel) const {
+    return SampleAt(x, y, j, pixel, FilmOffset(j, pixel));
+  }
+  // The same with the position inside the pixel given (offset in [0,1)^2), e.g. by SQM.
+  CameraSample SampleAt(int x, int y, int j, const RandomStream& pixel, Vec2 offset) const;
+  // Where in the pixel sample j lands: the centre without antialiasing, uniformly random
+  // for uniform, FUM and TUM (their samples continue one sequence), jittered for stratified.
+  Vec2 FilmOffset(int j, const RandomStream& pixel) const;
 
  private:
   static int Count(const EffectSettings& e) { return e.method == Method::kOff ? 1 : e.rays; }

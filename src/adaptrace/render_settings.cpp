@@ -126,4 +126,13 @@ void ValidateEffectSettings(Effect effect, const EffectSettings& s, const std::s
         fmt::format("{}: {} SQM depth must be between 0 and 8, got {}", where, name, s.sqm_depth));
 }
 
+void ValidateRenderSettings(const RenderSettings& settings, const std::string& where) {
+  for (Effect e : kAllEffects) ValidateEffectSettings(e, settings[e], where);
+  if (IsAdaptive(settings.aa.method) && IsAdaptive(settings.motion.method))
+    throw InputError(fmt::format(
+        "{}: aa {} and motion adaptive cannot be combined: both decide a pixel's camera rays; "
+        "use an adaptive method for one and uniform for the other",
+        where, MethodName(Effect::kAa, settings.aa.method)));
+}
+
 }  // namespace adaptrace

@@ -62,6 +62,11 @@ std::optional<Method> ParseMethod(Effect effect, std::string_view name);
 
 bool IsAdaptive(Method method);
 
+// Every effect's settings, plus the rules between effects: one adaptive method at most in
+// the pixel domain (an adaptive antialiasing method and adaptive motion blur would both
+// decide the same pixel's camera rays).
+void ValidateRenderSettings(const RenderSettings& settings, const std::string& where);
+
 // Refuses ray counts < 1 or > kMaxRaysPerPoint, negative eps, SQM depths outside 0..8:
 // throws InputError whose message starts with `where`.
 void ValidateEffectSettings(Effect effect, const EffectSettings& settings,

@@ -1,5 +1,5 @@
 #include <adaptrace/integrator.h>
-#include <adaptrace/pixel_sampler.h>
+#include <adaptrace/pixel_estimator.h>
 #include <adaptrace/progress.h>
 #include <adaptrace/renderer.h>
 #include <adaptrace/sample_streams.h>
@@ -32,35 +32,28 @@ constexpr int kPacket = Accelerator::kPacketSize;
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const RenderOptions& options)
-      : scene_(scene),
-        options_(options),
-        integrator_(scene, options.settings),
-        sampler_(options.settings) {}
+      : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {}
 
   // Renders one tile into the film; returns its counts.
   RenderCounts Render(const Tile& tile, Film& film) const {
     RenderCounts totals;
-    if (sampler_.samples_per_pixel() == 1)
-      RenderOneSamplePerPixel(tile, film, totals);
-    else
-      for (int y = tile.y0; y < tile.y1; ++y)
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          PixelCounts counts;
-          const Rgb colour = EstimatePixel(x, y, counts);
-          film.Set(x, y, colour, counts);
-          totals += counts;
-        }
+    if (estimator_.OneRayPerPixel()) {
+      RenderOneRayPerPixel(tile, film, totals);
+      return totals;
+    }
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x) {
+        PixelCounts counts;
+        const Rgb colour = estimator_.Estimate(x, y, counts);
+        film.Set(x, y, colour, counts);
+        totals += counts;
+      }
     return totals;
   }
 
  private:
-  static void CountPixelEffects(PixelCounts& counts, uint32_t camera_rays) {
-    for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
-      counts.effect(e).AddPoint(camera_rays, false);
-  }
-
   // One camera ray per pixel: packets run along the row, across pixels.
-  void RenderOneSamplePerPixel(const Tile& tile, Film& film, RenderCounts& totals) const {
+  void RenderOneRayPerPixel(const Tile& tile, Film& film, RenderCounts& totals) const {
     std::array<Ray, kPacket> rays;
     std::array<SurfaceHit, kPacket> hits;
     bool found[kPacket];
@@ -69,49 +62,28 @@ class TileRenderer {
         const int count = std::min(kPacket, tile.x1 - x_start);
         for (int i = 0; i < count; ++i) {
           const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
-          rays[i] = scene_.camera().GenerateRay(sampler_.Sample(x_start + i, y, 0, pixel));
+          rays[i] =
+              scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel));
         }
         scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
         for (int i = 0; i < count; ++i) {
           const int x = x_start + i;
           PixelCounts counts;
           counts.rays.camera = 1;
-          CountPixelEffects(counts, 1);
+          for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+            counts.effect(e).AddPoint(1, false);
           const RandomStream path = PixelStream(options_.seed, x, y).Child(streams::kPath);
-          const Rgb colour =
-              integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {}, path, counts);
+          const Rgb colour = estimator_.integrator().Shade(rays[i], found[i] ? &hits[i] : nullptr,
+                                                           {}, path, counts);
           film.Set(x, y, colour, counts);
           totals += counts;
         }
       }
   }
 
-  // N camera samples of one pixel, traced in packets of 8 and averaged.
-  Rgb EstimatePixel(int x, int y, PixelCounts& counts) const {
-    const RandomStream pixel = PixelStream(options_.seed, x, y);
-    const int n = sampler_.samples_per_pixel();
-    std::array<Ray, kPacket> rays;
-    std::array<SurfaceHit, kPacket> hits;
-    bool found[kPacket];
-    Rgb sum(0.0f);
-    for (int j0 = 0; j0 < n; j0 += kPacket) {
-      const int count = std::min(kPacket, n - j0);
-      for (int i = 0; i < count; ++i)
-        rays[i] = scene_.camera().GenerateRay(sampler_.Sample(x, y, j0 + i, pixel));
-      scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
-      for (int i = 0; i < count; ++i)
-        sum += integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {},
-                                 pixel.Child(streams::kPath + j0 + i), counts);
-    }
-    counts.rays.camera += static_cast<uint32_t>(n);
-    CountPixelEffects(counts, static_cast<uint32_t>(n));
-    return sum / static_cast<float>(n);
-  }
-
   const Scene& scene_;
   const RenderOptions& options_;
-  Integrator integrator_;
-  PixelSampler sampler_;
+  PixelEstimator estimator_;
 };
 
 std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
