@@ -237,6 +237,27 @@ TEST(LocatedJson, SameKeyInDifferentObjectsIsFine) {
   EXPECT_NO_THROW(ParseLocatedJson(R"([{"a": 1}, {"a": 2}, {"b": {"a": 3}, "a": 4}])", kFileName));
 }
 
+// ---- Render settings ----
+
+// The keys of an effect in the "render" section, as docs/scene-format.md lists them.
+bool TakesEps(Effect effect) { return effect != Effect::kDof; }
+bool TakesSqmKeys(Effect effect) { return effect == Effect::kAa || effect == Effect::kShadows; }
+
+// Equal in everything a scene file can say about them.
+void ExpectSameRender(const RenderSettings& a, const RenderSettings& b) {
+  for (Effect effect : kAllEffects) {
+    SCOPED_TRACE(std::string("render effect ") + std::string(EffectName(effect)));
+    const EffectSettings &x = a[effect], &y = b[effect];
+    EXPECT_EQ(MethodName(effect, x.method), MethodName(effect, y.method));
+    EXPECT_EQ(x.rays, y.rays);
+    if (TakesEps(effect)) EXPECT_EQ(x.eps, y.eps);
+    if (TakesSqmKeys(effect)) {
+      EXPECT_EQ(x.sqm_depth, y.sqm_depth);
+      EXPECT_EQ(x.sqm_reuse, y.sqm_reuse);
+    }
+  }
+}
+
 // ---- Reading scenes --------------------------------------------------------------------
 
 // The documented example refers to a mesh file next to it; give it one.
@@ -275,6 +296,21 @@ TEST(SceneFile, ReadsTheDocumentedExample) {
   EXPECT_VEC3_EQ(scene.background, Vec3(0.05f, 0.05f, 0.08f));
   EXPECT_VEC3_EQ(scene.ambient, Vec3(0.02f));
   EXPECT_EQ(scene.max_depth, 6);
+
+  EXPECT_EQ(scene.render.aa.method, Method::kTum);
+  EXPECT_EQ(scene.render.aa.rays, 64);
+  EXPECT_EQ(scene.render.aa.eps, 0.05f);
+  EXPECT_EQ(scene.render.shadows.method, Method::kSqm);
+  EXPECT_EQ(scene.render.shadows.rays, 64);
+  EXPECT_EQ(scene.render.shadows.eps, 0.01f);  // the default for shadows
+  EXPECT_EQ(scene.render.shadows.sqm_depth, 2);
+  EXPECT_FALSE(scene.render.shadows.sqm_reuse);
+  EXPECT_EQ(scene.render.glossy.method, Method::kUniform);
+  EXPECT_EQ(scene.render.glossy.rays, 16);
+  EXPECT_EQ(scene.render.motion.method, Method::kJittered);
+  EXPECT_EQ(scene.render.motion.rays, 8);
+  EXPECT_EQ(scene.render.dof.method, Method::kUniform);
+  EXPECT_EQ(scene.render.dof.rays, 8);
 
   // Six named materials in file order, then the default one the last sphere needs.
   ASSERT_EQ(scene.materials.size(), 7u);
@@ -356,6 +392,66 @@ TEST(SceneFile, EmptyObjectGivesDefaults) {
   EXPECT_EQ(scene.max_depth, defaults.max_depth);
   EXPECT_TRUE(scene.materials.empty());  // nothing needed the default material
   EXPECT_TRUE(scene.spheres.empty());
+  ExpectSameRender(scene.render, defaults.render);
+}
+
+TEST(SceneFile, RenderDefaultsAreThoseOfRenderSettings) {
+  const RenderSettings defaults;
+  for (const char* text : {R"({"render": {}})", R"({"render": {"aa": {}, "dof": {}}})"}) {
+    SCOPED_TRACE(text);
+    ExpectSameRender(ParseSceneText(text, kFileName, ".").render, defaults);
+  }
+  // Documented in docs/scene-format.md.
+  EXPECT_EQ(defaults.aa.method, Method::kOff);
+  EXPECT_EQ(defaults.shadows.rays, 256);
+  EXPECT_EQ(defaults.aa.eps, 0.05f);
+  EXPECT_EQ(defaults.shadows.eps, 0.01f);
+  EXPECT_EQ(defaults.glossy.eps, 0.05f);
+  EXPECT_EQ(defaults.motion.eps, 0.01f);
+  EXPECT_EQ(defaults.dof.eps, 0.05f);
+  EXPECT_EQ(defaults.aa.sqm_depth, 3);
+  EXPECT_FALSE(defaults.shadows.sqm_reuse);
+}
+
+TEST(SceneFile, ReadsEveryRenderKey) {
+  const SceneDescription scene = ParseSceneText(R"({"render": {
+      "aa": {"method": "sqm", "rays": 128, "eps": 0.1, "sqm_depth": 0, "sqm_reuse": true},
+      "shadows": {"method": "tpm", "rays": 1, "eps": 0, "sqm_depth": 8, "sqm_reuse": false},
+      "glossy": {"method": "adaptive", "rays": 1048576, "eps": 0.25},
+      "motion": {"method": "uniform", "eps": 2e-3},
+      "dof": {"rays": 32.0}}})",
+                                                kFileName, ".");
+  const RenderSettings& render = scene.render;
+  EXPECT_EQ(render.aa.method, Method::kSqm);
+  EXPECT_EQ(render.aa.rays, 128);
+  EXPECT_EQ(render.aa.eps, 0.1f);
+  EXPECT_EQ(render.aa.sqm_depth, 0);
+  EXPECT_TRUE(render.aa.sqm_reuse);
+  EXPECT_EQ(render.shadows.method, Method::kTpm);
+  EXPECT_EQ(render.shadows.rays, 1);
+  EXPECT_EQ(render.shadows.eps, 0);
+  EXPECT_EQ(render.shadows.sqm_depth, 8);
+  EXPECT_FALSE(render.shadows.sqm_reuse);
+  EXPECT_EQ(render.glossy.method, Method::kAdaptive);
+  EXPECT_EQ(render.glossy.rays, kMaxRaysPerPoint);
+  EXPECT_EQ(render.glossy.eps, 0.25f);
+  EXPECT_EQ(render.motion.method, Method::kUniform);
+  EXPECT_EQ(render.motion.rays, 256);  // not given: the default
+  EXPECT_EQ(render.motion.eps, 2e-3f);
+  EXPECT_EQ(render.dof.method, Method::kOff);
+  EXPECT_EQ(render.dof.rays, 32);
+}
+
+TEST(SceneFile, ReadsEveryMethodName) {
+  for (Effect effect : kAllEffects) {
+    for (std::string_view name : MethodNames(effect)) {
+      const std::string text =
+          fmt::format(R"({{"render": {{"{}": {{"method": "{}"}}}}}})", EffectName(effect), name);
+      SCOPED_TRACE(text);
+      EXPECT_EQ(ParseSceneText(text, kFileName, ".").render[effect].method,
+                *ParseMethod(effect, name));
+    }
+  }
 }
 
 TEST(SceneFile, MaterialNamedDefaultIsTheDefault) {
@@ -674,6 +770,103 @@ const BadInput kBadScenes[] = {
     {"EmptyMeshFileName",
      R"({"objects": [{"type": "mesh", "file": @""}]})",
      {"\"file\" must not be empty"}},
+    // Render settings
+    {"RenderNotObject", R"({"render": @[]})", {"\"render\" must be an object, got array"}},
+    {"UnknownRenderEffect",
+     R"({"render": {@"shadow": {}}})",
+     {"unknown key \"shadow\" in render (did you mean \"shadows\"?)"}},
+    {"UnknownRenderEffectListsTheEffects",
+     R"({"render": {@"blur": {}}})",
+     {"unknown key \"blur\" in render",
+      "expected one of \"aa\", \"shadows\", \"glossy\", \"motion\", \"dof\""}},
+    {"EffectNotObject",
+     R"({"render": {"aa": @"tum"}})",
+     {"render.aa must be an object, got string"}},
+    {"UnknownEffectKey",
+     R"({"render": {"aa": {@"ray": 16}}})",
+     {"unknown key \"ray\" in render.aa (did you mean \"rays\"?)"}},
+    {"UnknownEffectKeyListsTheKeys",
+     R"({"render": {"dof": {"method": "uniform", @"aperture": 0.1}}})",
+     {"unknown key \"aperture\" in render.dof (expected one of \"method\", \"rays\")"}},
+    {"UnknownMethod",
+     R"({"render": {"aa": {"method": @"tmu"}}})",
+     {"unknown aa method \"tmu\" (did you mean \"tum\"?)",
+      "aa methods are \"none\", \"uniform\", \"stratified\", \"sqm\", \"fum\", \"tum\""}},
+    {"UnknownMethodListsTheMethods",
+     R"({"render": {"motion": {"method": @"blurry"}}})",
+     {"unknown motion method \"blurry\"; motion methods are \"none\", \"uniform\", "
+      "\"jittered\", \"adaptive\""}},
+    {"MethodOfAnotherEffect",
+     R"({"render": {"aa": {"method": @"tpm"}}})",
+     {"unknown aa method \"tpm\" (\"tpm\" is a shadows method)", "\"fum\", \"tum\""}},
+    {"MethodOfOtherEffects",
+     R"({"render": {"shadows": {"method": @"adaptive"}}})",
+     {"(\"adaptive\" is a glossy and motion method)",
+      "shadows methods are \"hard\", \"uniform\", \"sqm\", \"fpm\", \"tpm\""}},
+    {"OffNameOfAnotherEffect",
+     R"({"render": {"glossy": {"method": @"none"}}})",
+     {"unknown glossy method \"none\"", "\"mirror\", \"uniform\", \"adaptive\""}},
+    {"MethodNotString",
+     R"({"render": {"dof": {"method": @1}}})",
+     {"dof \"method\" must be a string, got number"}},
+    {"MethodIsCaseSensitive",
+     R"({"render": {"aa": {"method": @"TUM"}}})",
+     {"unknown aa method \"TUM\" (did you mean \"tum\"?)"}},
+    {"ZeroRays", R"({"render": {"aa": {"rays": @0}}})", {"aa \"rays\" must be >= 1, got 0"}},
+    {"NegativeRays",
+     R"({"render": {"shadows": {"rays": @-4}}})",
+     {"shadows \"rays\" must be >= 1, got -4"}},
+    {"TooManyRays",
+     R"({"render": {"glossy": {"rays": @1048577}}})",
+     {"glossy \"rays\" must be <= 1048576, got 1048577"}},
+    {"FractionalRays",
+     R"({"render": {"motion": {"rays": @2.5}}})",
+     {"motion \"rays\" must be a whole number, got 2.5"}},
+    {"RaysString",
+     R"({"render": {"dof": {"rays": @"16"}}})",
+     {"dof \"rays\" must be a number, got string"}},
+    {"NegativeEps",
+     R"({"render": {"aa": {"eps": @-0.05}}})",
+     {"aa \"eps\" must be >= 0, got -0.05"}},
+    {"EpsTooLargeForFloat",
+     R"({"render": {"shadows": {"eps": @1e39}}})",
+     {"shadows \"eps\" must be a finite number, got 1e+39"}},
+    {"EpsOutOfRange", R"({"render": {"glossy": {"eps": @1e999}}})", {"out of range"}},
+    {"EpsNull",
+     R"({"render": {"motion": {"eps": @null}}})",
+     {"motion \"eps\" must be a number, got null"}},
+    {"EpsOnDof",
+     R"({"render": {"dof": {"method": "uniform", @"eps": 0.05}}})",
+     {"\"eps\" does not apply to dof: it has no adaptive method"}},
+    {"SqmDepthTooDeep",
+     R"({"render": {"aa": {"sqm_depth": @9}}})",
+     {"aa \"sqm_depth\" must be <= 8, got 9"}},
+    {"NegativeSqmDepth",
+     R"({"render": {"shadows": {"sqm_depth": @-1}}})",
+     {"shadows \"sqm_depth\" must be >= 0, got -1"}},
+    {"FractionalSqmDepth",
+     R"({"render": {"aa": {"sqm_depth": @1.5}}})",
+     {"aa \"sqm_depth\" must be a whole number, got 1.5"}},
+    {"SqmReuseNotBoolean",
+     R"({"render": {"aa": {"sqm_reuse": @"false"}}})",
+     {"aa \"sqm_reuse\" must be true or false, got string"}},
+    {"SqmDepthOnGlossy",
+     R"({"render": {"glossy": {"method": "adaptive", @"sqm_depth": 2}}})",
+     {"\"sqm_depth\" does not apply to glossy: it has no SQM method (only aa and shadows do)"}},
+    {"SqmReuseOnMotion",
+     R"({"render": {"motion": {@"sqm_reuse": true}}})",
+     {"\"sqm_reuse\" does not apply to motion: it has no SQM method"}},
+    {"SqmDepthOnDof",
+     R"({"render": {"dof": {@"sqm_depth": 1}}})",
+     {"\"sqm_depth\" does not apply to dof"}},
+    {"AdaptiveAaWithAdaptiveMotion",
+     R"({"render": {"motion": {"method": "adaptive"}, "aa": {"method": @"tum"}}})",
+     {"aa tum and motion adaptive cannot be combined"}},
+    {"AdaptiveMotionWithAdaptiveAa",
+     R"({"render": {"aa": {"method": "sqm"}, "dof": {"method": "uniform"},
+                    "motion": {"method": @"adaptive", "rays": 8}}})",
+     {"aa sqm and motion adaptive cannot be combined"}},
+    {"DuplicateEffect", "{\"render\": {\"aa\": {},\n @\"aa\": {}}}", {"duplicate key \"aa\""}},
 };
 INSTANTIATE_TEST_SUITE_P(All, BadScene, ::testing::ValuesIn(kBadScenes), CaseName);
 
@@ -693,6 +886,7 @@ void ExpectSameScene(const SceneDescription& a, const SceneDescription& b) {
   EXPECT_VEC3_EQ(a.background, b.background);
   EXPECT_VEC3_EQ(a.ambient, b.ambient);
   EXPECT_EQ(a.max_depth, b.max_depth);
+  ExpectSameRender(a.render, b.render);
 
   ASSERT_EQ(a.materials.size(), b.materials.size());
   for (size_t i = 0; i < a.materials.size(); ++i) {
@@ -771,6 +965,59 @@ TEST(SceneToJson, AwkwardNumbersRoundTripExactly) {
   scene.meshes.push_back(mesh);
   const SceneDescription reread = ParseSceneText(SceneToJson(scene), "written.json", ".");
   ExpectSameScene(reread, scene);
+}
+
+TEST(SceneToJson, RenderSettingsRoundTrip) {
+  SceneDescription scene;
+  scene.render.aa = {Method::kSqm, 100, 0.125f, 5, true};
+  scene.render.shadows = {Method::kFpm, 1, 0.0f, 0, false};
+  scene.render.glossy = {Method::kAdaptive, kMaxRaysPerPoint, 1.0f / 3.0f};
+  scene.render.motion = {Method::kJittered, 7, 1e-7f};
+  scene.render.dof = {Method::kUniform, 33};
+  const std::string json = SceneToJson(scene);
+  const SceneDescription reread = ParseSceneText(json, "written.json", ".");
+  ExpectSameRender(reread.render, scene.render);
+  EXPECT_EQ(SceneToJson(reread), json);
+
+  // Every method of every effect, by name.
+  for (Effect effect : kAllEffects) {
+    for (std::string_view name : MethodNames(effect)) {
+      SCOPED_TRACE(fmt::format("{} {}", EffectName(effect), name));
+      SceneDescription one;
+      one.render[effect].method = *ParseMethod(effect, name);
+      EXPECT_EQ(ParseSceneText(SceneToJson(one), "written.json", ".").render[effect].method,
+                one.render[effect].method);
+    }
+  }
+}
+
+TEST(SceneToJson, WritesTheRenderSection) {
+  SceneDescription scene;
+  scene.render.aa.method = Method::kTum;
+  const std::string json = SceneToJson(scene);
+  EXPECT_NE(json.find("  \"render\": {\n    \"aa\": {\n      \"method\": \"tum\",\n"
+                      "      \"rays\": 256,\n      \"eps\": 0.05,\n      \"sqm_depth\": 3,\n"
+                      "      \"sqm_reuse\": false\n    },"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"shadows\": {\n      \"method\": \"hard\",\n      \"rays\": 256,\n"
+                      "      \"eps\": 0.01,"),
+            std::string::npos)
+      << json;
+  // Only the keys each effect takes: dof has no eps, glossy and motion no SQM.
+  EXPECT_NE(json.find("\"dof\": {\n      \"method\": \"none\",\n      \"rays\": 256\n    }"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find("\"glossy\": {\n      \"method\": \"mirror\",\n      \"rays\": 256,\n"
+                      "      \"eps\": 0.05\n    }"),
+            std::string::npos)
+      << json;
+}
+
+TEST(SceneToJson, RejectsAMethodTheEffectDoesNotHave) {
+  SceneDescription scene;
+  scene.render.dof.method = Method::kTum;
+  EXPECT_THROW(SceneToJson(scene), std::invalid_argument);
 }
 
 TEST(SceneToJson, WritesReadableJson) {
