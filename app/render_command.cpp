@@ -4,6 +4,7 @@
 #include <adaptrace/builtin_scenes.h>
 #include <adaptrace/errors.h>
 #include <adaptrace/film.h>
+#include <adaptrace/heatmaps.h>
 #include <adaptrace/image_io.h>
 #include <adaptrace/renderer.h>
 #include <adaptrace/scene_source.h>
@@ -12,6 +13,7 @@
 #include <fmt/ranges.h>
 
 #include <array>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -35,6 +37,8 @@ struct RenderArguments {
   std::string png = "render.png";
   std::string exr;
   std::string stats;
+  std::string heatmap;
+  std::string heatmap_effect;
   std::optional<int> width, height;
   int threads = 0;
   uint64_t seed = 0;
@@ -101,6 +105,40 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
+// "out.png" + "-aa" -> "out-aa.png"
+std::string WithSuffix(const std::string& path, const std::string& suffix) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+// --heatmap FILE: for each effect that is on, FILE-<effect>.png and FILE-<effect>-overlay.png,
+// plus FILE-combined.png; with --heatmap-effect E, just FILE.png and FILE-overlay.png for E.
+std::vector<std::string> WriteHeatmaps(const RenderArguments& args, const RenderOptions& options,
+                                       const RenderResult& result) {
+  std::vector<std::string> written;
+  const auto write = [&](const std::string& path, const Image& image) {
+    WritePng(path, image);
+    written.push_back(path);
+  };
+  for (Effect e : kAllEffects) {
+    if (!args.heatmap_effect.empty() && EffectName(e) != args.heatmap_effect) continue;
+    if (!result.film.tracks(e)) {
+      if (!args.heatmap_effect.empty())
+        throw InputError(fmt::format("--heatmap-effect {}: that effect is off in this render",
+                                     args.heatmap_effect));
+      continue;
+    }
+    const std::string base = args.heatmap_effect.empty()
+                                 ? WithSuffix(args.heatmap, fmt::format("-{}", EffectName(e)))
+                                 : args.heatmap;
+    write(base, EffectHeatmap(result.film, e, options.settings[e]));
+    write(WithSuffix(base, "-overlay"), EffectHeatmapOverlay(result.film, e, options.settings[e]));
+  }
+  if (args.heatmap_effect.empty())
+    write(WithSuffix(args.heatmap, "-combined"), CombinedHeatmap(result.film, options.settings));
+  return written;
+}
+
 void RunRender(const RenderArguments& args) {
   SceneDescription description = LoadSceneSource(args.scene);
   if (args.width) description.image.width = *args.width;
@@ -112,6 +150,7 @@ void RunRender(const RenderArguments& args) {
   if (!args.png.empty()) CheckWritable(args.png);
   if (!args.exr.empty()) CheckWritable(args.exr);
   if (!args.stats.empty()) CheckWritable(args.stats);
+  if (!args.heatmap.empty()) CheckWritable(args.heatmap);
 
   const Scene scene(std::move(description));
   RenderOptions options;
@@ -125,6 +164,8 @@ void RunRender(const RenderArguments& args) {
   const Image image = result.film.ToImage();
   if (!args.png.empty()) WritePng(args.png, image);
   if (!args.exr.empty()) WriteExr(args.exr, image);
+  std::vector<std::string> heatmaps;
+  if (!args.heatmap.empty()) heatmaps = WriteHeatmaps(args, options, result);
   if (!args.stats.empty())
     WriteFileAtomically(args.stats,
                         RenderStatsJson(scene.description(), options, result).dump(2) + "\n");
@@ -133,6 +174,7 @@ void RunRender(const RenderArguments& args) {
     fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
     for (const std::string& path : {args.png, args.exr, args.stats})
       if (!path.empty()) fmt::print("adaptrace: wrote {}\n", path);
+    for (const std::string& path : heatmaps) fmt::print("adaptrace: wrote {}\n", path);
   }
 }
 
@@ -149,6 +191,7 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render scene.json --threads 1 --seed 7\n"
       "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
       "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
+      "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
       "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();
   render->add_option("-o,--output", args->png, "PNG output (8-bit sRGB); empty to skip")
@@ -166,6 +209,15 @@ Command AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   render->add_option("--stats", args->stats, "Write render statistics as JSON");
   render->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary");
+  render->add_option("--heatmap", args->heatmap,
+                     "Write where the rays went: FILE-<effect>.png, FILE-<effect>-overlay.png "
+                     "per effect that is on, and FILE-combined.png");
+  std::vector<std::string> effect_names;
+  for (Effect e : kAllEffects) effect_names.emplace_back(EffectName(e));
+  render
+      ->add_option("--heatmap-effect", args->heatmap_effect,
+                   "Only this effect's heatmap, as FILE.png and FILE-overlay.png")
+      ->check(CLI::IsMember(effect_names));
   AddEffectOptions(render, *args);
   return {render, [args] { RunRender(*args); }};
 }

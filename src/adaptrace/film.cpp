@@ -8,7 +8,7 @@ namespace adaptrace {
 size_t FilmBytesPerPixel(int tracked_effects) {
   constexpr size_t kRayLayers = 5;  // ray-count layers in the EXR copy
   return 2 * sizeof(Rgb) + sizeof(BasicRayCounts<uint32_t>) + kRayLayers * sizeof(float) +
-         tracked_effects * (sizeof(BasicEffectCounts<uint32_t>) + sizeof(float));
+         tracked_effects * (sizeof(BasicEffectCounts<uint32_t>) + 3 * sizeof(float));
 }
 
 void CheckImageSize(int width, int height, const std::string& what) {
@@ -69,6 +69,10 @@ Image Film::ToImage() const {
     if (counts.empty()) continue;
     add_layer(fmt::format("effect.{}.rays", EffectName(e)),
               [&](size_t i) { return counts[i].rays; });
+    add_layer(fmt::format("effect.{}.points", EffectName(e)),
+              [&](size_t i) { return counts[i].points; });
+    add_layer(fmt::format("effect.{}.refined", EffectName(e)),
+              [&](size_t i) { return counts[i].refined; });
   }
   return image;
 }
