@@ -1,5 +1,6 @@
 #include <adaptrace/builtin_scenes.h>
 #include <adaptrace/errors.h>
+#include <adaptrace/paper_figures.h>
 
 #include <functional>
 #include <map>
@@ -102,13 +103,18 @@ SceneDescription BigMeshScene() {
   return scene;
 }
 
-const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>& Registry() {
-  static const std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>
-      registry = {
-          {"default",
-           {"spheres (one mirror) and a card on a floor under a square area light", DefaultScene}},
-          {"bigmesh", {"the default scene with a 1M-triangle bumpy sphere mesh", BigMeshScene}},
-      };
+using Registry = std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>;
+
+const Registry& Scenes() {
+  static const Registry registry = [] {
+    Registry r = {
+        {"default",
+         {"spheres (one mirror) and a card on a floor under a square area light", DefaultScene}},
+        {"bigmesh", {"the default scene with a 1M-triangle bumpy sphere mesh", BigMeshScene}},
+    };
+    for (const PaperFigure& figure : PaperFigures()) r[figure.name] = {figure.summary, figure.make};
+    return r;
+  }();
   return registry;
 }
 
@@ -116,15 +122,15 @@ const std::map<std::string, std::pair<std::string, std::function<SceneDescriptio
 
 std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
   std::vector<BuiltinSceneInfo> list;
-  for (const auto& [name, entry] : Registry()) list.push_back({name, entry.first});
+  for (const auto& [name, entry] : Scenes()) list.push_back({name, entry.first});
   return list;
 }
 
 SceneDescription MakeBuiltinScene(const std::string& name) {
-  const auto it = Registry().find(name);
-  if (it == Registry().end()) {
+  const auto it = Scenes().find(name);
+  if (it == Scenes().end()) {
     std::string known;
-    for (const auto& [known_name, entry] : Registry())
+    for (const auto& [known_name, entry] : Scenes())
       known += (known.empty() ? "" : ", ") + known_name;
     throw InputError("builtin:" + name + ": error: no such built-in scene (known: " + known + ")");
   }
