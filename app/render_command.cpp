@@ -84,8 +84,10 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
         ->check(CLI::IsMember(methods))
         ->group(group);
     render
-        ->add_option(fmt::format("{}-rays", names.prefix), flags.rays,
-                     "Rays per point: N for uniform methods, the maximum for adaptive ones")
+        ->add_option(
+            fmt::format("{}-rays", names.prefix), flags.rays,
+            "Rays per point: N for uniform methods, the maximum for adaptive ones (SQM: see "
+            "the depth)")
         ->group(group);
     if (e == Effect::kDof) continue;
     render
@@ -151,6 +153,13 @@ void RunRender(const RenderArguments& args) {
   if (!args.exr.empty()) CheckWritable(args.exr);
   if (!args.stats.empty()) CheckWritable(args.stats);
   if (!args.heatmap.empty()) CheckWritable(args.heatmap);
+  if (!args.heatmap_effect.empty()) {
+    if (args.heatmap.empty()) throw InputError("--heatmap-effect needs --heatmap FILE to write to");
+    const Effect chosen = *FindEffect(args.heatmap_effect);
+    if (description.render[chosen].method == Method::kOff)
+      throw InputError(fmt::format("--heatmap-effect {}: that effect is off in this render",
+                                   args.heatmap_effect));
+  }
 
   const Scene scene(std::move(description));
   RenderOptions options;

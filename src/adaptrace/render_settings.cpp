@@ -81,6 +81,12 @@ std::string_view EffectName(Effect effect) {
   return "?";
 }
 
+std::optional<Effect> FindEffect(std::string_view name) {
+  for (Effect e : kAllEffects)
+    if (EffectName(e) == name) return e;
+  return std::nullopt;
+}
+
 std::vector<std::string_view> MethodNames(Effect effect) {
   std::vector<std::string_view> names;
   for (const auto& [name, method] : MethodTable(effect)) names.push_back(name);

@@ -53,6 +53,8 @@ inline constexpr int kMaxRaysPerPoint = 1 << 20;
 
 // "aa", "shadows", "glossy", "motion", "dof": the keys of scene files, flags and stats.
 std::string_view EffectName(Effect effect);
+// The effect called `name`, or nothing.
+std::optional<Effect> FindEffect(std::string_view name);
 // The CLI/scene-file names of an effect's methods, in documentation order, e.g. for aa:
 // none, uniform, stratified, sqm, fum, tum.
 std::vector<std::string_view> MethodNames(Effect effect);

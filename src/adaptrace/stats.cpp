@@ -24,7 +24,8 @@ nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
   json["max_rays_per_point"] = counts.max_rays_per_point;
   json["mean_rays_per_point"] =
       counts.points ? static_cast<double>(counts.rays) / static_cast<double>(counts.points) : 0.0;
-  json["settings"] = {{"rays", settings.rays}, {"eps", settings.eps}};
+  // eps as the decimal the user wrote (0.05), not the float widened to double.
+  json["settings"] = {{"rays", settings.rays}, {"eps", std::stod(fmt::format("{}", settings.eps))}};
   if (settings.method == Method::kSqm)
     json["settings"].update({{"sqm_depth", settings.sqm_depth}, {"sqm_reuse", settings.sqm_reuse}});
   return json;
