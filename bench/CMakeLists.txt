@@ -1,7 +1,12 @@
 find_package(benchmark REQUIRED)
-file(GLOB ADAPTRACE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(ADAPTRACE_BENCH_SOURCES)
-  add_executable(adaptrace_bench ${ADAPTRACE_BENCH_SOURCES})
-  target_link_libraries(adaptrace_bench PRIVATE adaptrace_core benchmark::benchmark)
-  set_target_properties(adaptrace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-endif()
+
+# Throughput: renderer vs raw Embree (Google Benchmark).
+add_executable(adaptrace_bench render_bench.cpp)
+target_link_libraries(adaptrace_bench PRIVATE adaptrace_core benchmark::benchmark)
+
+# Speed and quality of every method against uniform sampling on the paper's figure scenes.
+add_executable(adaptrace_quality_bench quality_bench.cpp)
+target_link_libraries(adaptrace_quality_bench PRIVATE adaptrace_core CLI11::CLI11)
+
+set_target_properties(adaptrace_bench adaptrace_quality_bench PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -101,7 +101,12 @@ Rgb DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp, const Rand
     return Rgb(0.0f);
   }
   if (corners_visible == 4) {  // fully lit: the light's whole contribution, no more rays
-    AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+    // Diffuse-only: the visible fraction is exactly 1, as uniform sampling finds it when no
+    // ray is blocked, so skip the samples. A specular lobe needs them (without rays).
+    if (HasSpecularLobe(*sp.material))
+      AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+    else
+      sums = {1, 1, Rgb(0.0f), 1};
     counts.effect(Effect::kShadows).AddPoint(4, false);
     return QuadLightRadiance(index, sp, sums);
   }

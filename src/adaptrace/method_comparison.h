@@ -1,0 +1,54 @@
+#pragma once
+// Renders one scene with several methods of one effect and measures each against a
+// converged reference: the engine behind `adaptrace compare` and the quality benchmark.
+//
+// The reference is the scene rendered with the effect's uniform method (stratified for
+// antialiasing) at `reference_rays` rays, other settings unchanged. It is cached as an EXR
+// under `cache_dir`, keyed by a hash of the scene, its settings and the seed, and reused.
+
+#include <adaptrace/metrics.h>
+#include <adaptrace/renderer.h>
+#include <adaptrace/scene_description.h>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace adaptrace {
+
+struct MethodRun {
+  std::string label;  // e.g. "uniform 256", "tum eps 0.05"
+  RenderSettings settings;
+};
+
+struct MethodResult {
+  MethodRun run;
+  double seconds = 0;
+  RenderCounts counts;
+  Image image;  // linear colour, with the film's layers
+  Film film;    // for heatmaps
+  ImageErrors errors;
+  double rays_per_pixel = 0;
+};
+
+struct ReferenceOptions {
+  int rays = 4096;
+  std::filesystem::path cache_dir;  // empty: no cache
+};
+
+// The settings of the reference render for `effect`.
+RenderSettings ReferenceSettings(const RenderSettings& base, Effect effect, int rays);
+
+// Loads the cached reference or renders (and caches) it. `rendered` tells which happened.
+Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
+                     const RenderOptions& options, bool* rendered = nullptr);
+
+// Renders each run (same seed and threads as `options`) and compares it with `reference`.
+// `progress(i, n, label)` is called before run i starts.
+std::vector<MethodResult> CompareMethods(
+    const Scene& scene, const std::vector<MethodRun>& runs, const Image& reference,
+    const RenderOptions& options,
+    const std::function<void(int, int, const std::string&)>& progress = {});
+
+}  // namespace adaptrace
