@@ -14,5 +14,6 @@ struct Command {
 
 Command AddRenderCommand(CLI::App& app);
 Command AddSceneCommand(CLI::App& app);
+Command AddDiffCommand(CLI::App& app);
 
 }  // namespace adaptrace::cli

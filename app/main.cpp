@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const std::vector<adaptrace::cli::Command> commands = {
       adaptrace::cli::AddRenderCommand(app),
       adaptrace::cli::AddSceneCommand(app),
+      adaptrace::cli::AddDiffCommand(app),
   };
   try {
     app.parse(argc, argv);
