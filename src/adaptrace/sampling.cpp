@@ -1,15 +1,35 @@
 #include <adaptrace/sampling.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace adaptrace {
 
 Vec2 StratifiedSample(int j, int n, Vec2 u) {
+  n = std::max(n, 1);
+  j %= n;
   const int cols = std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(n)))));
   const int rows = (n + cols - 1) / cols;
-  const int cx = j % cols, cy = (j / cols) % rows;
-  return {(static_cast<float>(cx) + u.x) / static_cast<float>(cols),
-          (static_cast<float>(cy) + u.y) / static_cast<float>(rows)};
+  if (cols * rows == n) {  // an exact grid
+    const int cx = j % cols, cy = j / cols;
+    return {(static_cast<float>(cx) + u.x) / static_cast<float>(cols),
+            (static_cast<float>(cy) + u.y) / static_cast<float>(rows)};
+  }
+  // Otherwise a full grid would leave strata without a sample, a part of the pixel never
+  // sampled. Keep n strata of area 1/n each: the first `wide` rows get one column more than
+  // the others, and each row is as tall as its share of the strata.
+  const int narrow = n / rows, wide = n % rows;
+  const int wide_strata = wide * (narrow + 1);
+  int row, col, row_cols;
+  if (j < wide_strata) {
+    row = j / (narrow + 1), col = j % (narrow + 1), row_cols = narrow + 1;
+  } else {
+    row = wide + (j - wide_strata) / narrow, col = (j - wide_strata) % narrow, row_cols = narrow;
+  }
+  const int row_start = row * narrow + std::min(row, wide);  // strata in the rows above
+  return {
+      (static_cast<float>(col) + u.x) / static_cast<float>(row_cols),
+      (static_cast<float>(row_start) + u.y * static_cast<float>(row_cols)) / static_cast<float>(n)};
 }
 
 float GlossyExponent(float roughness) {
