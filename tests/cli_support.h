@@ -1,6 +1,7 @@
 #pragma once
 // Running the real adaptrace binary from tests: exit status, stdout and stderr.
 
+#include <fmt/format.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -34,8 +35,8 @@ inline std::filesystem::path FreshFolder(const std::string& name) {
 // Runs `adaptrace ARGUMENTS` (a shell-quoted string) with its output captured in `folder`.
 inline CliRun RunCli(const std::string& arguments, const std::filesystem::path& folder) {
   const std::filesystem::path out = folder / "cli.stdout", err = folder / "cli.stderr";
-  const std::string command = "'" + std::string(ADAPTRACE_CLI) + "' " + arguments + " >'" +
-                              out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const std::string command = fmt::format("'{}' {} >'{}' 2>'{}' </dev/null", ADAPTRACE_CLI,
+                                          arguments, out.string(), err.string());
   const int status = std::system(command.c_str());
   CliRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

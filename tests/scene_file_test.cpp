@@ -250,7 +250,9 @@ void ExpectSameRender(const RenderSettings& a, const RenderSettings& b) {
     const EffectSettings &x = a[effect], &y = b[effect];
     EXPECT_EQ(MethodName(effect, x.method), MethodName(effect, y.method));
     EXPECT_EQ(x.rays, y.rays);
-    if (TakesEps(effect)) EXPECT_EQ(x.eps, y.eps);
+    if (TakesEps(effect)) {
+      EXPECT_EQ(x.eps, y.eps);
+    }
     if (TakesSqmKeys(effect)) {
       EXPECT_EQ(x.sqm_depth, y.sqm_depth);
       EXPECT_EQ(x.sqm_reuse, y.sqm_reuse);

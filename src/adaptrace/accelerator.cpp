@@ -219,6 +219,9 @@ Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique
   rtcSetDeviceErrorFunction(m.device, ThrowOnDeviceError, &m.last_error);
   m.rtc_scene = rtcNewScene(m.device);
   rtcSetSceneBuildQuality(m.rtc_scene, RTC_BUILD_QUALITY_HIGH);
+  // Watertight intersection: without it a ray exactly on the shared diagonal of a quad's
+  // two triangles (or a mesh edge) can slip through and leave a hole.
+  rtcSetSceneFlags(m.rtc_scene, RTC_SCENE_FLAG_ROBUST);
   m.CheckError("creating the scene");
   for (bool moving : {false, true}) {
     m.AddSpheres(moving);

@@ -28,10 +28,7 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
   const auto& lights = scene_.description().quad_lights;
   for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
     if (!QuadLightReaches(lights[i], sp.point, sp.normal)) continue;
-    if (shadows_.method == Method::kOff)
-      radiance += HardQuadLight(i, sp, counts);
-    else
-      radiance += SoftQuadLight(i, sp, path.Child(streams::kShadow + i), counts);
+    radiance += EstimateQuadLight(i, sp, path.Child(streams::kShadow + i), counts);
   }
   return radiance;
 }
@@ -54,11 +51,34 @@ Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) con
   return radiance;
 }
 
-// The paper's "perfect shadows": the light's centre decides the visibility of all of it.
-Rgb DirectLighting::HardQuadLight(int index, const ShadingPoint& sp, PixelCounts& counts) const {
-  const LightSampleSums sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
-  counts.effect(Effect::kShadows).AddPoint(1, false);
-  return QuadLightRadiance(index, sp, sums);
+Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
+                                      PixelCounts& counts) const {
+  const int shadow_rays_before = static_cast<int>(counts.rays.shadow);
+  LightEstimate estimate;
+  switch (shadows_.method) {
+    case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
+      estimate.sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
+      break;
+    case Method::kFpm:
+    case Method::kTpm:
+      estimate = PenumbraMethod(index, sp, random, counts);
+      break;
+    case Method::kSqm:
+      estimate = QuadrantMethod(index, sp, random, counts);
+      break;
+    default:
+      AddUniformSamples(index, sp, random, 0, shadows_.rays, false, estimate.sums, counts);
+  }
+  // Every sample (or the centre) fell on the part of the light below the horizon, so they
+  // say nothing about the part above it: one more ray, to that part's centre, decides.
+  if (!estimate.umbra && estimate.sums.total_weight <= 0) {
+    const QuadLight& light = scene_.description().quad_lights[index];
+    estimate.sums = SampleQuadLightPoint(
+        index, sp, QuadLightCentreAboveHorizon(light, sp.point, sp.normal), false, counts);
+  }
+  const int rays = static_cast<int>(counts.rays.shadow) - shadow_rays_before;
+  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(rays), estimate.refined);
+  return estimate.umbra ? Rgb(0.0f) : QuadLightRadiance(index, sp, estimate.sums);
 }
 
 void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
@@ -69,66 +89,48 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
     sums += SampleQuadLight(index, sp, random.Uniform2D(k), assume_visible, counts);
 }
 
-Rgb DirectLighting::SoftQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
-                                  PixelCounts& counts) const {
-  switch (shadows_.method) {
-    case Method::kFpm:
-    case Method::kTpm:
-      return PenumbraMethod(index, sp, random, counts);
-    case Method::kSqm:
-      return QuadrantMethod(index, sp, random, counts);
-    default:
-      break;
-  }
-  const int n = shadows_.rays;
-  LightSampleSums sums;
-  AddUniformSamples(index, sp, random, 0, n, false, sums, counts);
-  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(n), false);
-  return QuadLightRadiance(index, sp, sums);
-}
-
-Rgb DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp, const RandomStream& random,
-                                   PixelCounts& counts) const {
+DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp,
+                                                             const RandomStream& random,
+                                                             PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
   int corners_visible = 0;
   for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}})
     corners_visible += Visible(scene_.accelerator(), sp.origin, QuadLightPoint(light, st.x, st.y),
                                sp.time, counts);
   const int n = shadows_.rays;
-  LightSampleSums sums;
-  if (corners_visible == 0) {  // umbra
-    counts.effect(Effect::kShadows).AddPoint(4, false);
-    return Rgb(0.0f);
+  LightEstimate estimate;
+  if (corners_visible == 0) {
+    estimate.umbra = true;
+    return estimate;
   }
   if (corners_visible == 4) {  // fully lit: the light's whole contribution, no more rays
     // Diffuse-only: the visible fraction is exactly 1, as uniform sampling finds it when no
     // ray is blocked, so skip the samples. A specular lobe needs them (without rays).
     if (HasSpecularLobe(*sp.material))
-      AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+      AddUniformSamples(index, sp, random, 0, n, true, estimate.sums, counts);
     else
-      sums = {1, 1, Rgb(0.0f), 1};
-    counts.effect(Effect::kShadows).AddPoint(4, false);
-    return QuadLightRadiance(index, sp, sums);
+      estimate.sums = {1, 1, Rgb(0.0f), 1};
+    return estimate;
   }
-  int drawn = n;
+  estimate.refined = true;
   if (shadows_.method == Method::kFpm) {
-    AddUniformSamples(index, sp, random, 0, n, false, sums, counts);
-  } else {
-    drawn = std::min(4, n);
-    AddUniformSamples(index, sp, random, 0, drawn, false, sums, counts);
-    drawn = RefineByDoubling(
-        drawn, n, shadows_.eps,
-        [&](int begin, int end) {
-          AddUniformSamples(index, sp, random, begin, end, false, sums, counts);
-        },
-        [&] { return QuadLightRadiance(index, sp, sums); });
+    AddUniformSamples(index, sp, random, 0, n, false, estimate.sums, counts);
+    return estimate;
   }
-  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(4 + drawn), true);
-  return QuadLightRadiance(index, sp, sums);
+  const int first = std::min(4, n);
+  AddUniformSamples(index, sp, random, 0, first, false, estimate.sums, counts);
+  RefineByDoubling(
+      first, n, shadows_.eps,
+      [&](int begin, int end) {
+        AddUniformSamples(index, sp, random, begin, end, false, estimate.sums, counts);
+      },
+      [&] { return QuadLightRadiance(index, sp, estimate.sums); });
+  return estimate;
 }
 
-Rgb DirectLighting::QuadrantMethod(int index, const ShadingPoint& sp, const RandomStream& random,
-                                   PixelCounts& counts) const {
+DirectLighting::LightEstimate DirectLighting::QuadrantMethod(int index, const ShadingPoint& sp,
+                                                             const RandomStream& random,
+                                                             PixelCounts& counts) const {
   struct LightDomain {
     using Value = LightSampleSums;
     const DirectLighting& lighting;
@@ -151,16 +153,22 @@ Rgb DirectLighting::QuadrantMethod(int index, const ShadingPoint& sp, const Rand
   } domain{*this, index, sp, counts};
   const SqmSettings sqm{shadows_.sqm_depth, shadows_.sqm_reuse, shadows_.eps};
   SqmResult result;
-  const LightSampleSums sums =
-      StratifiedQuadrants<LightDomain>(domain, sqm, random).Estimate(&result);
-  counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(result.samples), result.refined);
-  return QuadLightRadiance(index, sp, sums);
+  LightEstimate estimate;
+  estimate.sums = StratifiedQuadrants<LightDomain>(domain, sqm, random).Estimate(&result);
+  estimate.refined = result.refined;
+  return estimate;
 }
 
 LightSampleSums DirectLighting::SampleQuadLight(int index, const ShadingPoint& sp, Vec2 st,
                                                 bool assume_visible, PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3 target = QuadLightPoint(light, st.x, st.y);
+  return SampleQuadLightPoint(index, sp, QuadLightPoint(light, st.x, st.y), assume_visible, counts);
+}
+
+LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoint& sp,
+                                                     const Vec3& target, bool assume_visible,
+                                                     PixelCounts& counts) const {
+  const QuadLight& light = scene_.description().quad_lights[index];
   const Vec3 to_light = target - sp.point;
   const float distance2 = Dot(to_light, to_light);
   const Vec3 wi = to_light / std::sqrt(distance2);

@@ -11,6 +11,9 @@
 // so a point known to be fully lit gets the exact, noise-free diffuse contribution, and a
 // point in the umbra gets exactly zero. Both converge to the true integral as N grows.
 //
+// When every sample lands on the part of the light below the point's horizon (their
+// weights are all zero), one more ray goes to the centre of the part above it.
+//
 // Methods (the paper's names):
 //   hard     one ray to the centre ("perfect shadows")
 //   uniform  N rays to uniformly random points of the light
@@ -69,18 +72,27 @@ class DirectLighting {
   Rgb QuadLightRadiance(int light, const ShadingPoint& sp, const LightSampleSums& sums) const;
 
  private:
+  // What a method found at a point for one light, before it becomes radiance.
+  struct LightEstimate {
+    LightSampleSums sums;
+    bool umbra = false;    // the corner test says no part of the light is visible
+    bool refined = false;  // the method's test asked for more rays
+  };
+
   Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
-  Rgb HardQuadLight(int light, const ShadingPoint& sp, PixelCounts& counts) const;
-  Rgb SoftQuadLight(int light, const ShadingPoint& sp, const RandomStream& random,
-                    PixelCounts& counts) const;
+  // One quad light by the configured method, counted once for the shadows effect.
+  Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& random,
+                        PixelCounts& counts) const;
   // Samples [begin, end) of the uniform pattern added to `sums`.
   void AddUniformSamples(int light, const ShadingPoint& sp, const RandomStream& random, int begin,
                          int end, bool assume_visible, LightSampleSums& sums,
                          PixelCounts& counts) const;
-  Rgb PenumbraMethod(int light, const ShadingPoint& sp, const RandomStream& random,
-                     PixelCounts& counts) const;
-  Rgb QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
-                     PixelCounts& counts) const;
+  LightEstimate PenumbraMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                               PixelCounts& counts) const;
+  LightEstimate QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                               PixelCounts& counts) const;
+  LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
+                                       bool assume_visible, PixelCounts& counts) const;
 
   const Scene& scene_;
   EffectSettings shadows_;

@@ -131,6 +131,18 @@ bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n) {
          Dot(d + light.edge_u + light.edge_v, n) > 0;
 }
 
+Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n) {
+  const std::array<Vec3, 4> corners = {light.corner - p, light.corner + light.edge_u - p,
+                                       light.corner + light.edge_u + light.edge_v - p,
+                                       light.corner + light.edge_v - p};
+  std::array<Vec3, 5> clipped;
+  const int count = ClipToHemisphere(corners, n, clipped);
+  if (count == 0) return light.Centre();
+  Vec3 sum(0.0f);
+  for (int i = 0; i < count; ++i) sum += clipped[i];
+  return p + sum / static_cast<float>(count);
+}
+
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
   const Vec3 light_normal = Cross(light.edge_u, light.edge_v);
   // The light emits only from its front (towards edge_u x edge_v).

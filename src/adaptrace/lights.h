@@ -15,6 +15,10 @@ Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
 // p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.
 bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
 
+// The centre (vertex average) of the part of the light above p's horizon: where a single
+// shadow ray should aim when the light's own centre is below it.
+Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n);
+
 // Point on the light for parameters (s, t) in [0,1]^2.
 inline Vec3 QuadLightPoint(const QuadLight& light, float s, float t) {
   return light.corner + light.edge_u * s + light.edge_v * t;
