@@ -4,8 +4,8 @@
 //
 // Renderer/<scene>/<threads>: Render() end to end (camera packets, shading, shadow and
 //   reflection rays), rays/s counted from the film.
-// RawEmbree/<scene>/<threads>: the same camera, shadow and mirror rays traced with no shading
-//   at all (a minimal direct-lighting loop over Embree), rays/s.
+// RawEmbree/<scene>/<threads>: exactly the rays Render() shoots (recorded once, replayed:
+//   packets as packets, single rays as single rays) traced with no shading at all, rays/s.
 // CameraRays{Single,Packet}/<scene>: camera rays alone, one at a time vs 8-wide packets.
 // The ratio Renderer / RawEmbree is the share of Embree throughput the renderer keeps.
 
@@ -44,77 +44,45 @@ void BM_Renderer(benchmark::State& state) {
     benchmark::DoNotOptimize(result.film.colour(0, 0));
   }
   state.counters["rays"] = benchmark::Counter(static_cast<double>(rays) / state.iterations());
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.SetLabel(kScenes[state.range(0)]);
 }
 
-// Follows the rays the integrator would shoot (camera packet, one shadow ray per point
-// light and per quad light centre, mirror bounces) but computes no colour.
-uint64_t TraceRawRow(const Scene& scene, int y) {
-  const SceneDescription& d = scene.description();
-  const Accelerator& accelerator = scene.accelerator();
-  constexpr int kPacket = Accelerator::kPacketSize;
-  Ray rays[kPacket];
-  SurfaceHit hits[kPacket];
-  bool found[kPacket];
-  uint64_t count = 0;
-  const auto shade = [&](auto&& self, const Ray& ray, const SurfaceHit& hit, int depth) -> void {
-    if (hit.light >= 0) return;
-    const Vec3 face = Dot(hit.geometric_normal, ray.direction) <= 0 ? hit.geometric_normal
-                                                                     : -hit.geometric_normal;
-    const Vec3 origin = OffsetRayOrigin(hit.point, face, face);
-    const auto shadow = [&](const Vec3& target) {
-      Ray s;
-      s.origin = origin;
-      s.direction = target - origin;
-      s.tmax = 1.0f - 1e-4f;
-      ++count;
-      benchmark::DoNotOptimize(accelerator.Occluded(s));
-    };
-    for (const PointLight& l : d.point_lights)
-      if (Dot(l.position - hit.point, face) > 0) shadow(l.position);
-    for (const QuadLight& l : d.quad_lights)
-      if (Dot(l.Centre() - hit.point, face) > 0 && Dot(hit.point - l.corner, l.Normal()) > 0)
-        shadow(l.Centre());
-    if (MaxComponent(d.materials[hit.material].reflective) > 0 && depth < d.max_depth) {
-      Ray r;
-      r.direction = Normalize(Reflect(ray.direction, face));
-      r.origin = OffsetRayOrigin(hit.point, face, r.direction);
-      ++count;
-      SurfaceHit next;
-      if (accelerator.Intersect(r, &next)) self(self, r, next, depth + 1);
-    }
-  };
-  const int width = scene.camera().width();
-  for (int x0 = 0; x0 < width; x0 += kPacket) {
-    const int n = std::min(kPacket, width - x0);
-    for (int i = 0; i < n; ++i)
-      rays[i] = scene.camera().GenerateRay({{x0 + i + 0.5f, y + 0.5f}});
-    accelerator.IntersectPacket(rays, n, hits, found);
-    count += n;
-    for (int i = 0; i < n; ++i)
-      if (found[i]) shade(shade, rays[i], hits[i], 0);
+// The rays one render of the scene shoots, recorded once (one thread) and cached.
+const Accelerator::RayLog& RecordedRays(int index) {
+  static std::map<int, std::unique_ptr<Accelerator::RayLog>> cache;
+  auto& slot = cache[index];
+  if (!slot) {
+    slot = std::make_unique<Accelerator::RayLog>();
+    RenderOptions options;
+    options.threads = 1;
+    Accelerator::SetThreadRayLog(slot.get());
+    Render(CachedScene(index), options);
+    Accelerator::SetThreadRayLog(nullptr);
   }
-  return count;
+  return *slot;
 }
 
+// Exactly the rays Render() shoots (packets as packets), traced with no shading at all.
 void BM_RawEmbree(benchmark::State& state) {
   const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
+  const Accelerator::RayLog& log = RecordedRays(static_cast<int>(state.range(0)));
   tbb::task_arena arena(static_cast<int>(state.range(1)));
   uint64_t rays = 0;
   for (auto _ : state) {
-    std::atomic<uint64_t> traced{0};
+    std::atomic<size_t> hits{0};
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, scene.camera().height(), 16), [&](const auto& r) {
-        uint64_t local = 0;
-        for (int y = r.begin(); y != r.end(); ++y) local += TraceRawRow(scene, y);
-        traced += local;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+        hits += scene.accelerator().Replay(log, r.begin(), r.end());
       });
     });
-    rays += traced;
+    benchmark::DoNotOptimize(hits.load());
+    rays += log.size();
   }
-  state.counters["rays"] = benchmark::Counter(static_cast<double>(rays) / state.iterations());
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["rays"] = benchmark::Counter(static_cast<double>(log.size()));
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.SetLabel(kScenes[state.range(0)]);
 }
 
@@ -139,7 +107,8 @@ void BM_CameraRays(benchmark::State& state, bool packets) {
       }
   }
   benchmark::DoNotOptimize(hits);
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.SetLabel(kScenes[state.range(0)]);
 }
 

@@ -25,6 +25,8 @@ void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
   if (code != RTC_ERROR_NONE) *last_error = message ? message : "unknown Embree error";
 }
 
+thread_local Accelerator::RayLog* t_ray_log = nullptr;
+
 void FillRay(const Ray& r, RTCRay* out) {
   out->org_x = r.origin.x, out->org_y = r.origin.y, out->org_z = r.origin.z;
   out->dir_x = r.direction.x, out->dir_y = r.direction.y, out->dir_z = r.direction.z;
@@ -235,6 +237,8 @@ Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique
 Accelerator::~Accelerator() = default;
 
 bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
+  if (t_ray_log) [[unlikely]]
+    t_ray_log->closest.push_back(ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rayhit;
@@ -260,6 +264,8 @@ bool Accelerator::IntersectRaw(const Ray& ray) const {
 }
 
 bool Accelerator::Occluded(const Ray& ray) const {
+  if (t_ray_log) [[unlikely]]
+    t_ray_log->occlusion.push_back(ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r;
@@ -287,6 +293,8 @@ void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
 }  // namespace
 
 void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const {
+  if (t_ray_log) [[unlikely]]
+    t_ray_log->packets.emplace_back(rays, rays + count);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -314,6 +322,27 @@ int Accelerator::IntersectPacketRaw(const Ray* rays, int count) const {
   int hit_count = 0;
   for (int i = 0; i < count; ++i) hit_count += packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
   return hit_count;
+}
+
+size_t Accelerator::RayLog::size() const {
+  size_t n = closest.size() + occlusion.size();
+  for (const auto& packet : packets) n += packet.size();
+  return n;
+}
+
+void Accelerator::SetThreadRayLog(RayLog* log) { t_ray_log = log; }
+
+size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end) const {
+  const auto part = [&](size_t n) { return std::pair{n * begin / 1000, n * end / 1000}; };
+  size_t hits = 0;
+  const auto [p0, p1] = part(log.packets.size());
+  for (size_t i = p0; i < p1; ++i)
+    hits += IntersectPacketRaw(log.packets[i].data(), static_cast<int>(log.packets[i].size()));
+  const auto [c0, c1] = part(log.closest.size());
+  for (size_t i = c0; i < c1; ++i) hits += IntersectRaw(log.closest[i]);
+  const auto [o0, o1] = part(log.occlusion.size());
+  for (size_t i = o0; i < o1; ++i) hits += OccludedRaw(log.occlusion[i]);
+  return hits;
 }
 
 }  // namespace adaptrace

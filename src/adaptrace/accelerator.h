@@ -7,6 +7,7 @@
 #include <adaptrace/scene_description.h>
 
 #include <memory>
+#include <vector>
 
 namespace adaptrace {
 
@@ -31,6 +32,20 @@ class Accelerator {
   // Raw throughput probes for the benchmarks: trace without building a SurfaceHit.
   bool IntersectRaw(const Ray& ray) const;
   int IntersectPacketRaw(const Ray* rays, int count) const;
+  bool OccludedRaw(const Ray& ray) const { return Occluded(ray); }
+
+  // Benchmark support: while a log is set on a thread, every query that thread makes is
+  // appended to it, so the same rays can be traced again with no shading at all.
+  struct RayLog {
+    std::vector<std::vector<Ray>> packets;  // coherent closest-hit queries
+    std::vector<Ray> closest;               // single closest-hit queries
+    std::vector<Ray> occlusion;             // shadow rays
+    size_t size() const;
+  };
+  static void SetThreadRayLog(RayLog* log);
+  // Traces a log's rays again (same calls: packets as packets) and returns how many hit.
+  size_t Replay(const RayLog& log, size_t begin_fraction_of_1000 = 0,
+                size_t end_fraction_of_1000 = 1000) const;
 
  private:
   struct Impl;

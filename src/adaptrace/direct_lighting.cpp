@@ -7,7 +7,10 @@
 namespace adaptrace {
 
 DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
-    : scene_(scene), shadows_(shadows) {}
+    : scene_(scene), shadows_(shadows) {
+  for (const QuadLight& light : scene.description().quad_lights)
+    light_normals_.push_back(light.Normal());
+}
 
 namespace {
 bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& target, float time,
@@ -173,7 +176,7 @@ LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoi
   const float distance2 = Dot(to_light, to_light);
   const Vec3 wi = to_light / std::sqrt(distance2);
   const float cos_theta = std::max(0.0f, Dot(sp.normal, wi));
-  const float cos_light = std::max(0.0f, -Dot(light.Normal(), wi));
+  const float cos_light = std::max(0.0f, -Dot(light_normals_[index], wi));
   LightSampleSums sums;
   sums.count = 1;
   sums.total_weight = cos_theta * cos_light / distance2;

@@ -29,6 +29,8 @@
 #include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
 
+#include <vector>
+
 namespace adaptrace {
 
 // What direct lighting needs to know about the point being shaded.
@@ -96,6 +98,7 @@ class DirectLighting {
 
   const Scene& scene_;
   EffectSettings shadows_;
+  std::vector<Vec3> light_normals_;  // per quad light, computed once
 };
 
 // Shadow rays stop just short of the point they aim at, so they do not hit the light itself.

@@ -31,10 +31,11 @@ void CheckImageSize(int width, int height, const std::string& what) {
 Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)
     : width_(width),
       height_(height),
-      colour_(static_cast<size_t>(width) * height),
-      rays_(static_cast<size_t>(width) * height) {
+      size_(static_cast<size_t>(width) * height),
+      colour_(size_),
+      rays_(size_) {
   for (int i = 0; i < kEffectCount; ++i)
-    if (tracked[i]) effects_[i].resize(colour_.size());
+    if (tracked[i]) effects_[i].resize(size_);
 }
 
 void Film::Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
@@ -47,16 +48,16 @@ void Film::Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
 
 RayCounts Film::TotalRays() const {
   RayCounts total;
-  for (const auto& r : rays_) total += r;
+  for (size_t i = 0; i < size_; ++i) total += rays_[i];
   return total;
 }
 
 Image Film::ToImage() const {
   Image image(width_, height_);
-  image.pixels = colour_;
+  image.pixels.assign(colour_.data.get(), colour_.data.get() + size_);
   const auto add_layer = [&](std::string name, auto value_of) {
-    ImageLayer layer{std::move(name), std::vector<float>(colour_.size())};
-    for (size_t i = 0; i < colour_.size(); ++i) layer.values[i] = static_cast<float>(value_of(i));
+    ImageLayer layer{std::move(name), std::vector<float>(size_)};
+    for (size_t i = 0; i < size_; ++i) layer.values[i] = static_cast<float>(value_of(i));
     image.layers.push_back(std::move(layer));
   };
   add_layer("rays.camera", [&](size_t i) { return rays_[i].camera; });

@@ -6,6 +6,8 @@
 #include <adaptrace/ray_counts.h>
 
 #include <array>
+#include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -46,9 +48,22 @@ class Film {
 
  private:
   size_t Index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
+  // Left uninitialised (every pixel is Set exactly once by its tile), so the pages are
+  // first touched by the rendering threads in parallel rather than zeroed up front.
+  template <class T>
+  struct Uninitialised {
+    struct Free {
+      void operator()(T* p) const { ::operator delete[](p); }
+    };
+    std::unique_ptr<T[], Free> data;
+    explicit Uninitialised(size_t n) : data(static_cast<T*>(::operator new[](n * sizeof(T)))) {}
+    T& operator[](size_t i) { return data[i]; }
+    const T& operator[](size_t i) const { return data[i]; }
+  };
   int width_, height_;
-  std::vector<Rgb> colour_;
-  std::vector<BasicRayCounts<uint32_t>> rays_;
+  size_t size_;
+  Uninitialised<Rgb> colour_;
+  Uninitialised<BasicRayCounts<uint32_t>> rays_;
   std::array<std::vector<BasicEffectCounts<uint32_t>>, kEffectCount> effects_;
 };
 
