@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "interrupts.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"adaptrace: a CPU renderer for adaptive distributed ray tracing"};
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   try {
     for (const adaptrace::cli::Command& command : commands)
       if (command.app->parsed()) command.run();
+  } catch (const adaptrace::cli::Interrupted& e) {
+    fmt::print(stderr, "{}\n", e.what());
+    return adaptrace::cli::kInterruptedExitCode;
   } catch (const adaptrace::InputError& e) {
     fmt::print(stderr, "{}\n", e.what());
     return 1;

@@ -18,6 +18,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "interrupts.h"
 
 namespace adaptrace::cli {
 
@@ -161,13 +162,16 @@ void RunRender(const RenderArguments& args) {
                                    args.heatmap_effect));
   }
 
+  const std::atomic<bool>& interrupted = InstallInterruptHandlers();
   const Scene scene(std::move(description));
+  if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
   RenderOptions options;
   options.settings = scene.description().render;
   options.threads = args.threads;
   options.seed = args.seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
+  options.cancel = &interrupted;
   const RenderResult result = Render(scene, options);
 
   const Image image = result.film.ToImage();
@@ -179,6 +183,16 @@ void RunRender(const RenderArguments& args) {
     WriteFileAtomically(args.stats,
                         RenderStatsJson(scene.description(), options, result).dump(2) + "\n");
 
+  if (result.cancelled) {
+    const size_t total = static_cast<size_t>(result.film.width()) * result.film.height();
+    std::vector<std::string> written;
+    for (const std::string& path : {args.png, args.exr, args.stats})
+      if (!path.empty()) written.push_back(path);
+    written.insert(written.end(), heatmaps.begin(), heatmaps.end());
+    throw Interrupted(
+        fmt::format("adaptrace: interrupted: {} of {} pixels rendered (the rest black); wrote {}",
+                    result.pixels_done, total, fmt::join(written, ", ")));
+  }
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
     for (const std::string& path : {args.png, args.exr, args.stats})

@@ -34,32 +34,55 @@ class TileRenderer {
   TileRenderer(const Scene& scene, const RenderOptions& options)
       : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {}
 
-  // Renders one tile into the film; returns its counts.
-  RenderCounts Render(const Tile& tile, Film& film) const {
+  // Renders one tile into the film; returns its counts. Stops early when cancelled,
+  // leaving the rest of the tile black.
+  RenderCounts Render(const Tile& tile, Film& film, size_t& pixels_done) const {
     RenderCounts totals;
-    if (estimator_.OneRayPerPixel()) {
-      RenderOneRayPerPixel(tile, film, totals);
-      return totals;
-    }
-    for (int y = tile.y0; y < tile.y1; ++y)
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      if (Cancelled()) {
+        FillBlack({tile.x0, y, tile.x1, tile.y1}, film);
+        return totals;
+      }
+      if (estimator_.OneRayPerPixel()) {
+        RenderRowOneRayPerPixel(tile.x0, tile.x1, y, film, totals);
+        pixels_done += tile.x1 - tile.x0;
+        continue;
+      }
       for (int x = tile.x0; x < tile.x1; ++x) {
+        if (Cancelled()) {
+          FillBlack({x, y, tile.x1, y + 1}, film);
+          FillBlack({tile.x0, y + 1, tile.x1, tile.y1}, film);
+          return totals;
+        }
         PixelCounts counts;
         const Rgb colour = estimator_.Estimate(x, y, counts);
         film.Set(x, y, colour, counts);
         totals += counts;
+        ++pixels_done;
       }
+    }
     return totals;
+  }
+
+  static void FillBlack(const Tile& region, Film& film) {
+    for (int y = region.y0; y < region.y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) film.Set(x, y, Rgb(0.0f), PixelCounts{});
+  }
+
+ private:
+  bool Cancelled() const {
+    return options_.cancel && options_.cancel->load(std::memory_order_relaxed);
   }
 
  private:
   // One camera ray per pixel: packets run along the row, across pixels.
-  void RenderOneRayPerPixel(const Tile& tile, Film& film, RenderCounts& totals) const {
+  void RenderRowOneRayPerPixel(int x0, int x1, int y, Film& film, RenderCounts& totals) const {
     std::array<Ray, kPacket> rays;
     std::array<SurfaceHit, kPacket> hits;
     bool found[kPacket];
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x_start = tile.x0; x_start < tile.x1; x_start += kPacket) {
-        const int count = std::min(kPacket, tile.x1 - x_start);
+    {
+      for (int x_start = x0; x_start < x1; x_start += kPacket) {
+        const int count = std::min(kPacket, x1 - x_start);
         for (int i = 0; i < count; ++i) {
           const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
           rays[i] =
@@ -79,6 +102,7 @@ class TileRenderer {
           totals += counts;
         }
       }
+    }
   }
 
   const Scene& scene_;
@@ -112,17 +136,19 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const auto& range) {
         for (size_t i = range.begin(); i != range.end(); ++i) {
           const Tile& tile = tiles[i];
-          const RenderCounts counts = renderer.Render(tile, result.film);
-          progress.Add(static_cast<uint64_t>(tile.x1 - tile.x0) * (tile.y1 - tile.y0),
-                       counts.rays.total());
+          size_t pixels_done = 0;
+          const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
+          progress.Add(pixels_done, counts.rays.total());
           // Integer sums: the order tiles finish in cannot change the totals.
           std::lock_guard lock(totals_mutex);
           result.counts += counts;
+          result.pixels_done += pixels_done;
         }
       });
     });
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.cancelled = result.pixels_done < static_cast<size_t>(width) * height;
   return result;
 }
 

@@ -7,6 +7,7 @@
 #include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
 
+#include <atomic>
 #include <cstdint>
 
 namespace adaptrace {
@@ -17,6 +18,9 @@ struct RenderOptions {
   int tile_size = 16;
   uint64_t seed = 0;
   bool show_progress = false;
+  // When set and it turns true, the render stops within about a pixel's work per thread;
+  // pixels not rendered by then are black, with zero counts.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RenderResult {
@@ -24,6 +28,8 @@ struct RenderResult {
   RenderCounts counts;  // totals: rays by kind, and per effect
   double seconds = 0;   // wall time of the render itself (not scene loading)
   int threads = 0;      // threads actually used
+  bool cancelled = false;
+  size_t pixels_done = 0;  // pixels actually rendered (all of them unless cancelled)
   const RayCounts& rays() const { return counts.rays; }
 };
 

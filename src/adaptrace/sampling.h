@@ -7,8 +7,9 @@
 
 namespace adaptrace {
 
-// Sample j of n jittered in an (approximately square) grid of n strata over [0,1)^2:
-// cols = round(sqrt(n)), rows = ceil(n / cols); exact strata when n is a square.
+// Sample j of n jittered in n strata of equal area 1/n over [0,1)^2: a near-square grid of
+// rows, some with one more column than others, each row as tall as its share of strata
+// (a plain sqrt(n) x sqrt(n) grid when n is a square).
 Vec2 StratifiedSample(int j, int n, Vec2 u);
 
 // Motion blur times as fractions of the shutter: sample j of n evenly spread (the midpoint

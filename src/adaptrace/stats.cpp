@@ -41,6 +41,8 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
   stats["seed"] = options.seed;
   stats["threads"] = result.threads;
   stats["time_s"] = result.seconds;
+  stats["interrupted"] = result.cancelled;
+  stats["pixels_rendered"] = result.pixels_done;
   stats["rays"] = {{"camera", rays.camera},
                    {"shadow", rays.shadow},
                    {"reflection", rays.reflection},

@@ -1,0 +1,114 @@
+// Ctrl-C and SIGTERM during a real render: it stops quickly, writes the partial image (a
+// whole, valid file), exits non-zero; a second signal exits at once.
+
+#include <adaptrace/image_io.h>
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "cli_support.h"
+
+extern char** environ;
+
+namespace adaptrace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A render that takes far longer than the test waits: 256 stratified AA rays per pixel
+// with 64 soft-shadow rays per point.
+pid_t StartLongRender(const std::filesystem::path& folder) {
+  const std::string png = (folder / "partial.png").string();
+  const std::string log = (folder / "render.log").string();
+  std::vector<std::string> args = {ADAPTRACE_CLI,   "render",    "-o",      png,         "--aa",
+                                   "stratified",    "--aa-rays", "256",     "--shadows", "uniform",
+                                   "--shadow-rays", "64",        "--width", "320",       "--height",
+                                   "240",           "--threads", "2"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, ADAPTRACE_CLI, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// Waits for the child to exit; returns its exit code, or -1 after `limit`.
+int WaitFor(pid_t pid, std::chrono::seconds limit, double* seconds) {
+  const auto start = Clock::now();
+  while (Clock::now() - start < limit) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      *seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+bool NoTemporaryFiles(const std::filesystem::path& folder) {
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    if (entry.path().filename().string().find(".tmp-") != std::string::npos) return false;
+  return true;
+}
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, StopsSoonAndWritesTheWholePartialImage) {
+  const auto folder = testing::FreshFolder("interrupt_" + std::to_string(GetParam()));
+  const pid_t pid = StartLongRender(folder);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // well into the render
+  ASSERT_EQ(kill(pid, GetParam()), 0);
+  double seconds = 0;
+  const int code = WaitFor(pid, std::chrono::seconds(30), &seconds);
+  EXPECT_EQ(code, 130) << testing::ReadText(folder / "render.log");
+  // "Within a second" on an idle machine; the bound here only guards against hangs on a
+  // loaded one.
+  EXPECT_LT(seconds, 10.0);
+  RecordProperty("seconds_to_stop", std::to_string(seconds));
+  const std::string log = testing::ReadText(folder / "render.log");
+  EXPECT_NE(log.find("interrupted"), std::string::npos) << log;
+  const Image partial = ReadPng(folder / "partial.png");  // a whole, readable file
+  EXPECT_EQ(partial.width, 320);
+  EXPECT_EQ(partial.height, 240);
+  int black = 0;
+  for (const Rgb& p : partial.pixels) black += p == Rgb(0.0f);
+  EXPECT_GT(black, 0) << "the render cannot have finished in 1.5 s";
+  EXPECT_LT(black, 320 * 240) << "some tiles were done";
+  EXPECT_TRUE(NoTemporaryFiles(folder));
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& info) {
+                           return info.param == SIGINT ? "SIGINT" : "SIGTERM";
+                         });
+
+TEST(Interrupt, SecondSignalExitsAtOnceWithoutAFile) {
+  const auto folder = testing::FreshFolder("interrupt_twice");
+  const pid_t pid = StartLongRender(folder);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  double seconds = 0;
+  EXPECT_EQ(WaitFor(pid, std::chrono::seconds(30), &seconds), 130);
+  EXPECT_TRUE(NoTemporaryFiles(folder));
+  // Either nothing was written yet, or a complete file: never a half one.
+  if (std::filesystem::exists(folder / "partial.png"))
+    EXPECT_NO_THROW(ReadPng(folder / "partial.png"));
+}
+
+}  // namespace
+}  // namespace adaptrace
