@@ -25,7 +25,9 @@ build_dir=build
 cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   build_dir=build-sanitize
-  cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADAPTRACE_SANITIZE=ON -DADAPTRACE_BUILD_BENCH=OFF)
+  # -O1 -g1: quick to build and still fast enough to run the suite; asserts on.
+  cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
+    -DADAPTRACE_SANITIZE=ON -DADAPTRACE_BUILD_BENCH=OFF)
 fi
 if [ ! -f "$build_dir/build.ninja" ]; then
   cmake -S . -B "$build_dir" "${cmake_args[@]}" >&2
