@@ -15,5 +15,7 @@ struct Command {
 Command AddRenderCommand(CLI::App& app);
 Command AddSceneCommand(CLI::App& app);
 Command AddDiffCommand(CLI::App& app);
+Command AddCompareCommand(CLI::App& app);
+Command AddFiguresCommand(CLI::App& app);
 
 }  // namespace adaptrace::cli

@@ -16,9 +16,9 @@ int main(int argc, char** argv) {
       "  adaptrace scene export default -o my.json\n"
       "Run `adaptrace COMMAND --help` for the options of each command.");
   const std::vector<adaptrace::cli::Command> commands = {
-      adaptrace::cli::AddRenderCommand(app),
-      adaptrace::cli::AddSceneCommand(app),
-      adaptrace::cli::AddDiffCommand(app),
+      adaptrace::cli::AddRenderCommand(app),  adaptrace::cli::AddSceneCommand(app),
+      adaptrace::cli::AddDiffCommand(app),    adaptrace::cli::AddCompareCommand(app),
+      adaptrace::cli::AddFiguresCommand(app),
   };
   try {
     app.parse(argc, argv);

@@ -14,12 +14,17 @@ uint64_t HashText(const std::string& text, uint64_t hash) {
   return hash;
 }
 
+// The settings as text, without what cannot change the image: the rays of an effect that
+// is off, the eps of a non-adaptive method, the SQM parameters of other methods.
 std::string SettingsKey(const RenderSettings& settings) {
   std::string key;
   for (Effect e : kAllEffects) {
     const EffectSettings& s = settings[e];
-    key += fmt::format("{}:{}:{}:{}:{}:{};", EffectName(e), MethodName(e, s.method), s.rays, s.eps,
-                       s.sqm_depth, s.sqm_reuse);
+    key += fmt::format("{}:{}", EffectName(e), MethodName(e, s.method));
+    if (s.method != Method::kOff) key += fmt::format(":{}", s.rays);
+    if (IsAdaptive(s.method)) key += fmt::format(":{}", s.eps);
+    if (s.method == Method::kSqm) key += fmt::format(":{}:{}", s.sqm_depth, s.sqm_reuse);
+    key += ';';
   }
   return key;
 }
@@ -34,21 +39,33 @@ RenderSettings ReferenceSettings(const RenderSettings& base, Effect effect, int 
   return settings;
 }
 
+uint64_t ReferenceSeed(uint64_t seed) { return HashCombine(seed, 0x7265666572656e63ULL); }
+
+std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
+                                         const ReferenceOptions& reference,
+                                         const RenderOptions& options) {
+  if (reference.cache_dir.empty()) return {};
+  // Everything the image depends on: the scene's content (as its file text, without the
+  // name and the scene's own render section, which the image does not depend on), the
+  // settings used and the seed.
+  SceneDescription content = scene.description();
+  content.name.clear();
+  content.render = RenderSettings{};
+  uint64_t hash = HashText(SceneToJson(content), 0x5eed);
+  hash = HashText(SettingsKey(ReferenceSettings(options.settings, effect, reference.rays)), hash);
+  hash = HashCombine(hash, ReferenceSeed(options.seed));
+  return reference.cache_dir / fmt::format("reference-{:016x}.exr", hash);
+}
+
 Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
                      const RenderOptions& options, bool* rendered) {
   RenderOptions reference_options = options;
   reference_options.settings = ReferenceSettings(options.settings, effect, reference.rays);
-  std::filesystem::path cached;
-  if (!reference.cache_dir.empty()) {
-    // Everything the image depends on: the scene (as its file text), settings and seed.
-    uint64_t hash = HashText(SceneToJson(scene.description()), 0x5eed);
-    hash = HashText(SettingsKey(reference_options.settings), hash);
-    hash = HashCombine(hash, options.seed);
-    cached = reference.cache_dir / fmt::format("reference-{:016x}.exr", hash);
-    if (std::filesystem::exists(cached)) {
-      if (rendered) *rendered = false;
-      return ReadExr(cached);
-    }
+  reference_options.seed = ReferenceSeed(options.seed);
+  const std::filesystem::path cached = ReferenceCachePath(scene, effect, reference, options);
+  if (!cached.empty() && std::filesystem::exists(cached)) {
+    if (rendered) *rendered = false;
+    return ReadExr(cached);
   }
   const RenderResult result = Render(scene, reference_options);
   Image image = result.film.ToImage();

@@ -3,8 +3,10 @@
 // converged reference: the engine behind `adaptrace compare` and the quality benchmark.
 //
 // The reference is the scene rendered with the effect's uniform method (stratified for
-// antialiasing) at `reference_rays` rays, other settings unchanged. It is cached as an EXR
-// under `cache_dir`, keyed by a hash of the scene, its settings and the seed, and reused.
+// antialiasing) at `reference_rays` rays, other settings unchanged, with its own seed
+// (ReferenceSeed) so its noise is independent of the runs'. It is cached as an EXR under
+// `cache_dir`, keyed by a hash of the scene's content (not its name, nor its own "render"
+// section: the settings actually used are hashed), those settings and the seed, and reused.
 
 #include <adaptrace/metrics.h>
 #include <adaptrace/renderer.h>
@@ -39,6 +41,15 @@ struct ReferenceOptions {
 
 // The settings of the reference render for `effect`.
 RenderSettings ReferenceSettings(const RenderSettings& base, Effect effect, int rays);
+
+// The seed the reference of a comparison with `seed` is rendered with.
+uint64_t ReferenceSeed(uint64_t seed);
+
+// Where ReferenceImage caches the reference (empty when `reference.cache_dir` is empty).
+// `options.settings` are the base settings, as for ReferenceImage.
+std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
+                                         const ReferenceOptions& reference,
+                                         const RenderOptions& options);
 
 // Loads the cached reference or renders (and caches) it. `rendered` tells which happened.
 Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,

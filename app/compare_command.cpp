@@ -1,0 +1,140 @@
+// adaptrace compare SCENE --effect EFFECT [--methods a,b,c] [--eps LIST] [--max N] --out DIR
+//                   [--reference-rays R] [--cache DIR | --no-cache] [--width W] [--height H]
+//                   [--threads N] [--seed S] [-q]
+
+#include <adaptrace/compare_report.h>
+#include <adaptrace/errors.h>
+#include <adaptrace/film.h>
+#include <adaptrace/progress.h>
+#include <adaptrace/scene_source.h>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "commands.h"
+
+namespace adaptrace::cli {
+
+namespace {
+
+// A converged enough reference at the default 320 x 240 in a minute or two on 2 cores
+// (4096 takes about 6 minutes for figure 3's scene): see docs/compare.md.
+constexpr int kDefaultReferenceRays = 1024;
+
+struct CompareArguments {
+  std::string scene;
+  std::string effect;
+  std::vector<std::string> methods;
+  std::vector<float> eps;
+  std::optional<int> max_rays;
+  std::string out;
+  int reference_rays = kDefaultReferenceRays;
+  std::string cache;
+  bool no_cache = false;
+  std::optional<int> width, height;
+  int threads = 0;
+  uint64_t seed = 0;
+  bool quiet = false;
+};
+
+void RunCompare(const CompareArguments& args) {
+  // Everything is checked before the output folder is created or anything rendered.
+  CompareRequest request;
+  request.effects = ParseCompareEffects(args.effect);
+  request.methods = args.methods;
+  request.eps = args.eps;
+  request.max_rays = args.max_rays;
+  if (args.reference_rays < 1 || args.reference_rays > kMaxRaysPerPoint)
+    throw InputError(fmt::format("--reference-rays: must be 1 to {}, got {}", kMaxRaysPerPoint,
+                                 args.reference_rays));
+  if (args.no_cache && !args.cache.empty())
+    throw InputError("--cache and --no-cache: give one of them");
+  SceneDescription description = LoadSceneSource(args.scene);
+  if (args.width) description.image.width = *args.width;
+  if (args.height) description.image.height = *args.height;
+  CheckImageSize(description.image.width, description.image.height, description.name);
+
+  CompareJob job;
+  job.scene = args.scene;
+  job.plan = PlanComparison(description.render, request);
+  job.description = std::move(description);
+  job.out = args.out;
+  job.reference.rays = args.reference_rays;
+  if (!args.no_cache)
+    job.reference.cache_dir =
+        args.cache.empty() ? DefaultReferenceCache(job.out) : std::filesystem::path(args.cache);
+  PrepareReportFolder(job.out);
+
+  RenderOptions options;
+  options.threads = args.threads;
+  options.seed = args.seed;
+  options.show_progress = !args.quiet;
+  CompareProgress progress(!args.quiet);
+  PlanProgress(job, options, progress);
+  const CompareReport report = RunComparison(job, options, &progress);
+  if (!args.quiet) {
+    fmt::print(stderr, "adaptrace: {} renders in {}\n", progress.planned(),
+               FormatDuration(progress.elapsed()));
+    fmt::print("{}", CompareSummaryText(report, job.out));
+  }
+}
+
+}  // namespace
+
+Command AddCompareCommand(CLI::App& app) {
+  auto args = std::make_shared<CompareArguments>();
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Render the methods of an effect against a converged reference; write an HTML report");
+  compare->footer(
+      "Examples:\n"
+      "  adaptrace compare builtin:fig3 --effect aa --out report\n"
+      "  adaptrace compare builtin:fig5 --effect shadows --methods hard,uniform,tpm \\\n"
+      "      --eps 0.005,0.01,0.02,0.05 --out shadows-sweep\n"
+      "  adaptrace compare builtin:fig11 --effect aa+glossy --out fig11   (a) aa only,\n"
+      "      (b) glossy only, (c) both, (d) their combined heatmap\n"
+      "  adaptrace compare scene.json --effect glossy --max 64 --reference-rays 512 --out g\n"
+      "Then open report/index.html in a browser (it works from file://).\n"
+      "Writes DIR/index.html, DIR/results.json, DIR/results.csv, a PNG and a heatmap PNG per\n"
+      "run, DIR/reference.png and DIR/reference.exr. See docs/compare.md.");
+  compare->add_option("scene", args->scene, "Scene file or builtin:NAME")->required();
+  compare
+      ->add_option("--effect", args->effect,
+                   "Effect to compare: aa, shadows, glossy, motion, dof; or two joined by + "
+                   "(e.g. aa+glossy) for the (a) only one, (b) only the other, (c) both layout")
+      ->required();
+  compare
+      ->add_option("--methods", args->methods,
+                   "Methods to compare, comma separated (default: all but stratified and "
+                   "jittered); a combination: one method per effect")
+      ->delimiter(',');
+  compare
+      ->add_option("--eps", args->eps,
+                   "Comma-separated eps values each adaptive method is run with (default: the "
+                   "scene's)")
+      ->delimiter(',');
+  compare->add_option("--max", args->max_rays,
+                      "N of the uniform method and the maximum of adaptive ones (default: the "
+                      "scene's rays for the effect)");
+  compare->add_option("--out", args->out, "Folder for the report (created)")->required();
+  compare
+      ->add_option("--reference-rays", args->reference_rays,
+                   "Rays per point of the converged reference (stratified for aa)")
+      ->capture_default_str();
+  compare->add_option("--cache", args->cache,
+                      "Folder of cached references (default: $XDG_CACHE_HOME/adaptrace or "
+                      "~/.cache/adaptrace)");
+  compare->add_flag("--no-cache", args->no_cache, "Render the reference and do not cache it");
+  compare->add_option("--width", args->width, "Image width in pixels (overrides the scene)");
+  compare->add_option("--height", args->height, "Image height in pixels (overrides the scene)");
+  compare->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  compare->add_option("--seed", args->seed, "Random seed of the runs")->capture_default_str();
+  compare->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
+  return {compare, [args] { RunCompare(*args); }};
+}
+
+}  // namespace adaptrace::cli
