@@ -96,17 +96,23 @@ DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const Sh
                                                              const RandomStream& random,
                                                              PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
-  int corners_visible = 0;
-  for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}})
-    corners_visible += Visible(scene_.accelerator(), sp.origin, QuadLightPoint(light, st.x, st.y),
-                               sp.time, counts);
+  // A corner below the point's horizon is hidden by the surface itself (the exact irradiance
+  // already leaves that part of the light out), not by an occluder: only the corners above
+  // the horizon are tested. QuadLightReaches guarantees there is one.
+  int corners_tested = 0, corners_visible = 0;
+  for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}}) {
+    const Vec3 corner = QuadLightPoint(light, st.x, st.y);
+    if (Dot(sp.normal, corner - sp.point) <= 0) continue;
+    ++corners_tested;
+    corners_visible += Visible(scene_.accelerator(), sp.origin, corner, sp.time, counts);
+  }
   const int n = shadows_.rays;
   LightEstimate estimate;
-  if (corners_visible == 0) {
+  if (corners_tested > 0 && corners_visible == 0) {
     estimate.umbra = true;
     return estimate;
   }
-  if (corners_visible == 4) {  // fully lit: the light's whole contribution, no more rays
+  if (corners_tested > 0 && corners_visible == corners_tested) {  // fully lit: no more rays
     // Diffuse-only: the visible fraction is exactly 1, as uniform sampling finds it when no
     // ray is blocked, so skip the samples. A specular lobe needs them (without rays).
     if (HasSpecularLobe(*sp.material))

@@ -100,7 +100,10 @@ Rgb PixelEstimator::Fum(int x, int y, const RandomStream& pixel, PixelCounts& co
     return (centre + sum) / 5.0f;
   }
   int drawn = 4;
-  const auto draw = [&](int begin, int end) { sum += UniformSum(x, y, pixel, begin, end, counts); };
+  const auto draw = [&](int begin, int end) {
+    sum += UniformSum(x, y, pixel, begin, end, counts);
+    drawn = end;  // the mean below divides by the samples drawn so far
+  };
   if (thresholded) {
     drawn = RefineByDoubling(4, max, settings_.aa.eps, draw,
                              [&] { return sum / static_cast<float>(drawn); });

@@ -1,0 +1,302 @@
+// Heatmaps (heatmaps.h) against hand-built films with known counts and against a render
+// whose counts follow from its geometry: the heat of an effect, the colours of the plain
+// and overlay maps after the sRGB display transform, the combined map's palette and what
+// counts as "extra rays".
+
+#include <adaptrace/heatmaps.h>
+#include <adaptrace/image_io.h>
+#include <adaptrace/renderer.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "test_scenes.h"
+
+namespace adaptrace {
+namespace {
+
+constexpr std::array<bool, kEffectCount> kTrackAll = {true, true, true, true, true};
+
+// Counts of one effect at a pixel: `points` points, `rays` rays, `refined` of them refined.
+PixelCounts EffectCounts(Effect e, uint32_t points, uint32_t rays, uint32_t refined = 0) {
+  PixelCounts counts;
+  auto& c = counts.effect(e);
+  c.points = points, c.rays = rays, c.refined = refined;
+  c.max_rays_per_point = points ? rays : 0;
+  return counts;
+}
+
+// What the display shows for a heatmap pixel: the sRGB encoding of its linear value.
+Rgb Displayed(const Rgb& linear) {
+  return {LinearToSrgb(linear.x), LinearToSrgb(linear.y), LinearToSrgb(linear.z)};
+}
+
+void ExpectDisplayed(const Image& image, int x, int y, const Rgb& expected,
+                     const std::string& what) {
+  const Rgb shown = Displayed(image.at(x, y));
+  EXPECT_NEAR(shown.x, expected.x, 1e-5f) << what << " red at " << x << "," << y;
+  EXPECT_NEAR(shown.y, expected.y, 1e-5f) << what << " green at " << x << "," << y;
+  EXPECT_NEAR(shown.z, expected.z, 1e-5f) << what << " blue at " << x << "," << y;
+}
+
+TEST(EffectColour, FollowsTheDocumentedPalette) {
+  EXPECT_EQ(EffectColour(Effect::kAa), Rgb(1, 0, 0));       // red
+  EXPECT_EQ(EffectColour(Effect::kShadows), Rgb(0, 1, 0));  // green
+  EXPECT_EQ(EffectColour(Effect::kGlossy), Rgb(1, 1, 0));   // yellow
+  EXPECT_EQ(EffectColour(Effect::kMotion), Rgb(0, 1, 1));   // cyan
+  EXPECT_EQ(EffectColour(Effect::kDof), Rgb(1, 0.5f, 0));   // orange
+}
+
+// ----------------------------------------------------------------------------------------
+// EffectHeat = (rays / points) / configured rays, clamped to 1; 0 without points or when
+// the film does not track the effect.
+
+TEST(EffectHeat, IsMeanRaysPerPointOverTheConfiguredCountClampedToOne) {
+  Film film(6, 1, kTrackAll);
+  film.Set(0, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 1, 4));      // 4 / 16
+  film.Set(1, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 3, 24));     // 8 / 16
+  film.Set(2, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 2, 32, 2));  // 16 / 16
+  film.Set(3, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 1, 20, 1));  // 20 / 16 -> 1
+  film.Set(4, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 0, 0));      // no points
+  film.Set(5, 0, Rgb(0.0f), EffectCounts(Effect::kShadows, 4, 5));      // 1.25 / 16
+  const EffectSettings shadows{Method::kFpm, 16};
+  const float expected[] = {0.25f, 0.5f, 1.0f, 1.0f, 0.0f, 1.25f / 16};
+  for (int x = 0; x < 6; ++x)
+    EXPECT_FLOAT_EQ(EffectHeat(film, Effect::kShadows, shadows, x, 0), expected[x]) << x;
+  // The scale is the configured count: the same pixel at N = 4 saturates.
+  EXPECT_FLOAT_EQ(EffectHeat(film, Effect::kShadows, {Method::kFpm, 4}, 0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(EffectHeat(film, Effect::kShadows, {Method::kUniform, 64}, 1, 0), 0.125f);
+  // Other effects have no points there.
+  for (Effect e : {Effect::kAa, Effect::kGlossy, Effect::kMotion, Effect::kDof})
+    EXPECT_EQ(EffectHeat(film, e, {Method::kUniform, 16}, 1, 0), 0.0f) << EffectName(e);
+}
+
+TEST(EffectHeat, IsZeroWhereTheEffectIsNotTracked) {
+  std::array<bool, kEffectCount> tracked{};
+  tracked[static_cast<int>(Effect::kAa)] = true;
+  Film film(1, 1, tracked);
+  PixelCounts counts = EffectCounts(Effect::kAa, 1, 8);
+  counts.effect(Effect::kGlossy) = EffectCounts(Effect::kGlossy, 2, 16).effect(Effect::kGlossy);
+  film.Set(0, 0, Rgb(0.5f), counts);
+  EXPECT_FLOAT_EQ(EffectHeat(film, Effect::kAa, {Method::kUniform, 16}, 0, 0), 0.5f);
+  EXPECT_FALSE(film.tracks(Effect::kGlossy));
+  EXPECT_EQ(EffectHeat(film, Effect::kGlossy, {Method::kAdaptive, 16}, 0, 0), 0.0f);
+  EXPECT_FALSE(SpentExtraRays(film, Effect::kGlossy, {Method::kUniform, 16}, 0, 0));
+  // The map of an untracked effect is black.
+  const Image map = EffectHeatmap(film, Effect::kGlossy, {Method::kAdaptive, 16});
+  EXPECT_EQ(map.at(0, 0), Rgb(0.0f));
+}
+
+// From a render: a floor under a quad light with a large occluder, seen from above (24 x 24,
+// one camera ray per pixel). With FPM at N = 16 every floor point is one shadow point:
+// fully lit (columns 0..7) and umbra (16..23) points shoot the 4 corner rays, heat 4/16;
+// penumbra points (8..15) 4 + 16, heat 1. Antialiasing is off: not tracked, heat 0.
+SceneDescription PenumbraFloorScene() {
+  SceneDescription d = testing::EmptyScene(24, 24);
+  d.camera = {
+      .eye = {0, 1.5f, 0}, .target = {0, 0, 0}, .up = {0, 0, -1}, .vertical_fov_degrees = 90};
+  d.materials = {Material{.name = "floor", .diffuse = Rgb(0.8f)}};
+  d.quads.push_back({{-20, 0, -25}, {0, 0, 40}, {40, 0, 0}, 0});  // floor, diagonal out of view
+  d.quads.push_back({{0, 2, -20}, {0, 0, 40}, {20, 0, 0}, 0});    // occluder over x >= 0
+  d.quad_lights.push_back({{-0.5f, 4, -0.5f}, {1, 0, 0}, {0, 0, 1}, Rgb(5.0f)});
+  return d;
+}
+
+RenderResult RenderShadows(const Scene& scene, const EffectSettings& shadows) {
+  RenderOptions options;
+  options.settings.shadows = shadows;
+  options.threads = 1;
+  options.seed = 3;
+  return Render(scene, options);
+}
+
+TEST(EffectHeat, FromARenderFollowsTheCornerTest) {
+  const Scene scene(PenumbraFloorScene());
+  const EffectSettings fpm{Method::kFpm, 16, 0.01f};
+  const RenderResult r = RenderShadows(scene, fpm);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      const bool penumbra = x >= 8 && x <= 15;
+      EXPECT_FLOAT_EQ(EffectHeat(r.film, Effect::kShadows, fpm, x, y), penumbra ? 1.0f : 0.25f)
+          << x << "," << y;
+      EXPECT_EQ(SpentExtraRays(r.film, Effect::kShadows, fpm, x, y), penumbra) << x << "," << y;
+      EXPECT_EQ(EffectHeat(r.film, Effect::kAa, {Method::kUniform, 16}, x, y), 0.0f);
+    }
+  // Uniform: N rays at every point, heat 1 everywhere; at N = 1 one ray per point is not
+  // "extra".
+  const RenderResult uniform = RenderShadows(scene, {Method::kUniform, 16});
+  const RenderResult single = RenderShadows(scene, {Method::kUniform, 1});
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      EXPECT_FLOAT_EQ(EffectHeat(uniform.film, Effect::kShadows, {Method::kUniform, 16}, x, y),
+                      1.0f);
+      EXPECT_TRUE(SpentExtraRays(uniform.film, Effect::kShadows, {Method::kUniform, 16}, x, y));
+      EXPECT_FALSE(SpentExtraRays(single.film, Effect::kShadows, {Method::kUniform, 1}, x, y));
+    }
+}
+
+// ----------------------------------------------------------------------------------------
+// The plain map: black to the effect's colour, in display values.
+
+class EffectHeatmapColours : public ::testing::TestWithParam<Effect> {};
+
+TEST_P(EffectHeatmapColours, RunFromBlackToTheEffectColourOnTheDisplay) {
+  const Effect e = GetParam();
+  const EffectSettings settings{Method::kUniform, 8};
+  Film film(5, 1, kTrackAll);
+  const uint32_t rays[] = {0, 2, 4, 8, 80};  // heat 0 (no points), 1/4, 1/2, 1, 1 (clamped)
+  for (int x = 0; x < 5; ++x) film.Set(x, 0, Rgb(0.7f), EffectCounts(e, x == 0 ? 0 : 1, rays[x]));
+  const Image map = EffectHeatmap(film, e, settings);
+  ASSERT_EQ(map.width, 5);
+  ASSERT_EQ(map.height, 1);
+  const Rgb colour = EffectColour(e);
+  const float heat[] = {0, 0.25f, 0.5f, 1, 1};
+  for (int x = 0; x < 5; ++x)
+    ExpectDisplayed(map, x, 0, colour * heat[x], std::string(EffectName(e)));
+  EXPECT_EQ(map.at(0, 0), Rgb(0.0f)) << "no rays: black";
+  // Full heat is the effect colour decoded to linear (sRGB 0 and 1 are linear 0 and 1).
+  EXPECT_NEAR(map.at(3, 0).x, SrgbToLinear(colour.x), 1e-6f);
+  EXPECT_NEAR(map.at(3, 0).y, SrgbToLinear(colour.y), 1e-6f);
+  EXPECT_NEAR(map.at(3, 0).z, SrgbToLinear(colour.z), 1e-6f);
+  // Half heat is half the display value, not half the linear value.
+  if (colour.x == 1) {
+    EXPECT_LT(map.at(2, 0).x, 0.3f);
+  }
+
+  // The overlay blends the dimmed grey render into the colour by the heat.
+  const Image overlay = EffectHeatmapOverlay(film, e, settings);
+  const float grey = 0.6f * LinearToSrgb(Luminance(Rgb(0.7f)));
+  for (int x = 0; x < 5; ++x)
+    ExpectDisplayed(overlay, x, 0, Lerp(heat[x], Rgb(grey), colour),
+                    fmt::format("{} overlay", EffectName(e)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Effects, EffectHeatmapColours, ::testing::ValuesIn(kAllEffects),
+                         [](const auto& info) { return std::string(EffectName(info.param)); });
+
+// ----------------------------------------------------------------------------------------
+// SpentExtraRays: an adaptive method's test asked for more at some point of the pixel; a
+// uniform method shot more than one ray per point.
+
+TEST(SpentExtraRays, AdaptiveMethodsCountRefinedPointsUniformOnesMoreThanOneRayPerPoint) {
+  Film film(5, 1, kTrackAll);
+  film.Set(0, 0, Rgb(0.0f), EffectCounts(Effect::kAa, 1, 5, 0));   // FUM test only
+  film.Set(1, 0, Rgb(0.0f), EffectCounts(Effect::kAa, 1, 17, 1));  // FUM refined
+  film.Set(2, 0, Rgb(0.0f), EffectCounts(Effect::kAa, 1, 1, 0));   // one ray
+  film.Set(3, 0, Rgb(0.0f), EffectCounts(Effect::kAa, 0, 0, 0));   // nothing
+  film.Set(4, 0, Rgb(0.0f), EffectCounts(Effect::kAa, 3, 3, 1));   // refined, 1 ray a point
+  for (Method adaptive : {Method::kFum, Method::kTum, Method::kSqm}) {
+    const EffectSettings s{adaptive, 16};
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 0, 0)) << "test rays are not extra";
+    EXPECT_TRUE(SpentExtraRays(film, Effect::kAa, s, 1, 0));
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 2, 0));
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 3, 0));
+    EXPECT_TRUE(SpentExtraRays(film, Effect::kAa, s, 4, 0));
+  }
+  for (Method uniform : {Method::kUniform, Method::kStratified}) {
+    const EffectSettings s{uniform, 16};
+    EXPECT_TRUE(SpentExtraRays(film, Effect::kAa, s, 0, 0));
+    EXPECT_TRUE(SpentExtraRays(film, Effect::kAa, s, 1, 0));
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 2, 0)) << "one ray per point";
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 3, 0));
+    EXPECT_FALSE(SpentExtraRays(film, Effect::kAa, s, 4, 0));
+  }
+}
+
+// ----------------------------------------------------------------------------------------
+// The combined map: one effect = its colour; aa + glossy = blue; any other pair = magenta;
+// three or more = white; none = the dimmed grey render.
+
+TEST(CombinedHeatmap, UsesTheDocumentedPalette) {
+  RenderSettings settings;
+  settings.aa = {Method::kFum, 16};
+  settings.shadows = {Method::kUniform, 16};
+  settings.glossy = {Method::kAdaptive, 16};
+  settings.motion = {Method::kUniform, 8};
+  settings.dof = {Method::kUniform, 8};
+
+  // Per pixel: which effects spend extra rays there.
+  const auto aa = [](PixelCounts& c, bool extra) {
+    c.effect(Effect::kAa) = EffectCounts(Effect::kAa, 1, extra ? 17 : 5, extra).effect(Effect::kAa);
+  };
+  const auto shadows = [](PixelCounts& c) {
+    c.effect(Effect::kShadows) = EffectCounts(Effect::kShadows, 2, 32).effect(Effect::kShadows);
+  };
+  const auto glossy = [](PixelCounts& c, bool extra) {
+    c.effect(Effect::kGlossy) =
+        EffectCounts(Effect::kGlossy, 1, extra ? 16 : 4, extra).effect(Effect::kGlossy);
+  };
+  const auto motion = [](PixelCounts& c) {
+    c.effect(Effect::kMotion) = EffectCounts(Effect::kMotion, 1, 8).effect(Effect::kMotion);
+  };
+  const auto dof = [](PixelCounts& c) {
+    c.effect(Effect::kDof) = EffectCounts(Effect::kDof, 1, 8).effect(Effect::kDof);
+  };
+  struct Case {
+    std::string name;
+    std::function<void(PixelCounts&)> fill;
+    Rgb colour;  // display colour; negative = the grey render
+  };
+  const Rgb kGrey(-1.0f);
+  const std::vector<Case> cases = {
+      {"none", [](PixelCounts&) {}, kGrey},
+      {"only test rays", [&](PixelCounts& c) { aa(c, false), glossy(c, false); }, kGrey},
+      {"aa", [&](PixelCounts& c) { aa(c, true); }, {1, 0, 0}},
+      {"shadows", [&](PixelCounts& c) { shadows(c); }, {0, 1, 0}},
+      {"glossy", [&](PixelCounts& c) { glossy(c, true); }, {1, 1, 0}},
+      {"motion", [&](PixelCounts& c) { motion(c); }, {0, 1, 1}},
+      {"dof", [&](PixelCounts& c) { dof(c); }, {1, 0.5f, 0}},
+      {"aa + glossy", [&](PixelCounts& c) { aa(c, true), glossy(c, true); }, {0, 0, 1}},
+      {"aa + glossy, aa test only",
+       [&](PixelCounts& c) { aa(c, false), glossy(c, true); },
+       {1, 1, 0}},
+      {"aa + shadows", [&](PixelCounts& c) { aa(c, true), shadows(c); }, {1, 0, 1}},
+      {"shadows + glossy", [&](PixelCounts& c) { shadows(c), glossy(c, true); }, {1, 0, 1}},
+      {"motion + dof", [&](PixelCounts& c) { motion(c), dof(c); }, {1, 0, 1}},
+      {"aa + shadows + glossy",
+       [&](PixelCounts& c) { aa(c, true), shadows(c), glossy(c, true); },
+       {1, 1, 1}},
+      {"all five",
+       [&](PixelCounts& c) { aa(c, true), shadows(c), glossy(c, true), motion(c), dof(c); },
+       {1, 1, 1}},
+  };
+  const int n = static_cast<int>(cases.size());
+  Film film(n, 1, kTrackAll);
+  for (int x = 0; x < n; ++x) {
+    PixelCounts counts;
+    cases[x].fill(counts);
+    film.Set(x, 0, Rgb(0.1f * static_cast<float>(x % 5), 0.3f, 0.5f), counts);
+  }
+  const Image map = CombinedHeatmap(film, settings);
+  for (int x = 0; x < n; ++x) {
+    Rgb expected = cases[x].colour;
+    if (expected.x < 0)
+      expected = Rgb(0.6f * LinearToSrgb(std::clamp(Luminance(film.colour(x, 0)), 0.0f, 1.0f)));
+    ExpectDisplayed(map, x, 0, expected, cases[x].name);
+  }
+}
+
+// A render's combined map: the corner test's penumbra is green, the rest grey.
+TEST(CombinedHeatmap, FromARenderMarksThePenumbra) {
+  const Scene scene(PenumbraFloorScene());
+  RenderSettings settings;
+  settings.shadows = {Method::kTpm, 16, 0.01f};
+  RenderOptions options;
+  options.settings = settings;
+  options.threads = 1;
+  const RenderResult r = Render(scene, options);
+  const Image map = CombinedHeatmap(r.film, settings);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      const bool penumbra = x >= 8 && x <= 15;
+      const Rgb grey(0.6f * LinearToSrgb(std::clamp(Luminance(r.film.colour(x, y)), 0.0f, 1.0f)));
+      ExpectDisplayed(map, x, y, penumbra ? Rgb(0, 1, 0) : grey, "tpm");
+    }
+}
+
+}  // namespace
+}  // namespace adaptrace
