@@ -5,6 +5,8 @@
 #include <adaptrace/sample_streams.h>
 #include <adaptrace/sampling.h>
 
+#include <cassert>
+
 namespace adaptrace {
 
 Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& direction) {
@@ -25,6 +27,17 @@ Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& r
 
 Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
                       const RandomStream& random, PixelCounts& counts) const {
+  const Rgb radiance = ShadeSurface(ray, hit, state, random, counts);
+  if (IsFinite(radiance)) [[likely]]
+    return radiance;
+  // Never let a NaN or infinity reach the image: count it (stats) and stop it here.
+  assert(!"non-finite radiance");
+  ++counts.nonfinite;
+  return Rgb(0.0f);
+}
+
+Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
+                             const RandomStream& random, PixelCounts& counts) const {
   const SceneDescription& scene = scene_.description();
   if (!hit) return scene.background;
 

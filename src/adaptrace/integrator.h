@@ -38,6 +38,8 @@ class Integrator {
   const RenderSettings& settings() const { return settings_; }
 
  private:
+  Rgb ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
+                   const RandomStream& random, PixelCounts& counts) const;
   Rgb Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
   Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

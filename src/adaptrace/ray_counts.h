@@ -54,6 +54,7 @@ template <typename T>
 struct BasicSampleCounts {
   BasicRayCounts<T> rays;
   std::array<BasicEffectCounts<T>, kEffectCount> effects;
+  T nonfinite = 0;  // radiance values that came out NaN or infinite (replaced by black)
 
   BasicEffectCounts<T>& effect(Effect e) { return effects[static_cast<int>(e)]; }
   const BasicEffectCounts<T>& effect(Effect e) const { return effects[static_cast<int>(e)]; }
@@ -61,6 +62,7 @@ struct BasicSampleCounts {
   BasicSampleCounts& operator+=(const BasicSampleCounts<U>& o) {
     rays += o.rays;
     for (int i = 0; i < kEffectCount; ++i) effects[i] += o.effects[i];
+    nonfinite += o.nonfinite;
     return *this;
   }
 };

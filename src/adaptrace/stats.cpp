@@ -49,6 +49,7 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
                    {"refraction", rays.refraction},
                    {"total", rays.total()}};
   stats["mrays_per_s"] = MraysPerSecond(result);
+  stats["nonfinite_samples"] = result.counts.nonfinite;
   stats["settings"] = {{"max_depth", scene.max_depth},
                        {"tile_size", options.tile_size},
                        {"width", scene.image.width},
