@@ -227,8 +227,12 @@ Command AddFiguresCommand(CLI::App& app) {
   CLI::App* figures = app.add_subcommand(
       "figures", "Regenerate every figure of the paper as a comparison, with a gallery page");
   std::string list;
-  for (const FigureSpec& spec : FigureSpecs())
+  for (const FigureSpec& spec : FigureSpecs()) {
     list += fmt::format("  {:<6} --effect {:<11} {}\n", spec.name, spec.effect, spec.title);
+    if (!spec.methods.empty())
+      list += fmt::format("         --methods {} --eps {}\n", fmt::join(spec.methods, ","),
+                          fmt::join(spec.eps, ","));
+  }
   figures->footer(
       "Figures (each: DIR/<fig>/index.html, as `adaptrace compare builtin:<fig>` writes it):\n" +
       list +

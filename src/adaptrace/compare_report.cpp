@@ -450,7 +450,8 @@ std::string Grouped(uint64_t value) {
 
 struct PlotPoint {
   double x = 0, y = 0;
-  std::string label;
+  std::string label;  // tooltip
+  std::string tag;    // written beside the marker on a curve: the eps
 };
 
 struct PlotSeries {
@@ -521,7 +522,10 @@ std::vector<Tick> LogTicks(const LogAxis& axis) {
   };
   const int decade_step = span > 7 ? 2 : 1;
   std::vector<Tick> ticks;
-  if (span <= 1.2) {
+  const auto majors = [](const std::vector<Tick>& t) {
+    return std::count_if(t.begin(), t.end(), [](const Tick& tick) { return tick.major; });
+  };
+  if (span <= 1.8) {
     ticks = collect({1, 2, 5}, true);
   } else {
     ticks = collect({1}, span < 5);
@@ -530,8 +534,8 @@ std::vector<Tick> LogTicks(const LogAxis& axis) {
         if (t.major && static_cast<int>(std::lround(std::log10(t.value))) % decade_step != 0)
           t.major = false;
   }
-  if (std::count_if(ticks.begin(), ticks.end(), [](const Tick& t) { return t.major; }) < 2)
-    ticks = collect({1, 2, 3, 4, 5, 6, 7, 8, 9}, false);
+  if (majors(ticks) < 2) ticks = collect({1, 2, 5}, true);
+  if (majors(ticks) < 2) ticks = collect({1, 2, 3, 4, 5, 6, 7, 8, 9}, false);
   return ticks;
 }
 
@@ -610,6 +614,12 @@ std::string LogPlotSvg(const std::string& id, const std::string& title, const st
           "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"{}\" stroke=\"#fff\" "
           "stroke-width=\"1\"><title>{}</title></circle>\n",
           ax.Map(p.x, x0, x1), ay.Map(p.y, y0, y1), s.colour, Escape(p.label));
+    if (s.points.size() > 1)
+      for (const PlotPoint& p : s.points)
+        if (!p.tag.empty())
+          svg += fmt::format(
+              "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" fill=\"{}\">{}</text>\n",
+              ax.Map(p.x, x0, x1) + 6, ay.Map(p.y, y0, y1) - 6, s.colour, Escape(p.tag));
     const double ly = y1 + 8 + 20 * legend_row++;
     svg += fmt::format(
         "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"/>"
@@ -660,7 +670,9 @@ std::vector<PlotSeries> ErrorSeries(const CompareReport& report, bool by_time, i
         fmt::format("({}) {}: {} {}, relMSE {}", run.letter, run.run.label,
                     by_time ? FormatSeconds(x) : Grouped(r.counts.rays.total()),
                     by_time ? "" : "rays", Sci(r.errors.rel_mse));
-    points[it->second].push_back({run.eps.value_or(0), {x, r.errors.rel_mse, label}});
+    points[it->second].push_back({run.eps.value_or(0),
+                                  {x, r.errors.rel_mse, label,
+                                   run.eps ? fmt::format("\u03b5 {}", *run.eps) : std::string()}});
   }
   for (size_t s = 0; s < series.size(); ++s) {
     std::stable_sort(points[s].begin(), points[s].end(),

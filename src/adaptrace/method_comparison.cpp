@@ -69,7 +69,7 @@ Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& 
   }
   const RenderResult result = Render(scene, reference_options);
   Image image = result.film.ToImage();
-  if (!cached.empty()) {
+  if (!cached.empty() && !result.cancelled) {  // never cache a partial reference
     std::filesystem::create_directories(reference.cache_dir);
     WriteExr(cached, image);
   }
