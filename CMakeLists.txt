@@ -12,12 +12,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ADAPTRACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(ADAPTRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAPTRACE_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets (fuzz/, clang only): just the library and the fuzzers, under ASan + UBSan.
+option(ADAPTRACE_FUZZ "Build only the library and the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # sqrt and friends need not set errno: lets them compile to single instructions.
 add_compile_options(-fno-math-errno)
 if(ADAPTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ADAPTRACE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -38,6 +45,11 @@ target_include_directories(adaptrace_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(adaptrace_core
   PUBLIC TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE embree OpenEXR::OpenEXR assimp::assimp PkgConfig::STB)
+
+if(ADAPTRACE_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 # The CLI lands at build/adaptrace.
 file(GLOB ADAPTRACE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.cpp)

@@ -1,5 +1,6 @@
 #include <adaptrace/errors.h>
 #include <adaptrace/mesh_loader.h>
+#include <assimp/BaseImporter.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,10 +15,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <new>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -102,6 +109,269 @@ void CheckMeshFile(const std::filesystem::path& path) {
   }
 }
 
+std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The JSON of a .gltf, or the JSON and BIN chunks of a .glb; json is "" if there is none to
+// find (assimp then reports the file as broken).
+struct GltfFile {
+  std::string json;
+  std::optional<std::string> bin;  // the .glb's buffer 0
+};
+
+GltfFile ReadGltf(const std::filesystem::path& path, bool binary) {
+  std::string bytes = ReadWholeFile(path);
+  if (!binary) return {std::move(bytes), std::nullopt};
+  const auto word = [&](size_t at) {
+    uint32_t value = 0;
+    for (size_t k = 4; k-- > 0;) value = value << 8 | static_cast<unsigned char>(bytes[at + k]);
+    return value;
+  };
+  if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0) return {};
+  if (word(4) != 2) {
+    Fail(path, fmt::format("binary glTF version {} is not supported (only glTF 2.0)", word(4)));
+  }
+  // Chunks: length, type, data, each padded to 4 bytes; JSON first, then optionally BIN.
+  GltfFile file;
+  for (size_t at = 12, chunk = 0; chunk < 2 && at + 8 <= bytes.size(); ++chunk) {
+    const size_t length = std::min<size_t>(word(at), bytes.size() - at - 8);
+    const std::string type = bytes.substr(at + 4, 4);
+    if (chunk == 0 && type != "JSON") return {};
+    std::string data = bytes.substr(at + 8, length);
+    if (chunk == 0) file.json = std::move(data);
+    if (chunk == 1 && type == std::string("BIN\0", 4)) file.bin = std::move(data);
+    at += 8 + (length + 3) / 4 * 4;
+  }
+  return file;
+}
+
+// The bytes of a base64 "data:" URI, or nullopt if it is none or broken.
+std::optional<std::string> DataUriBytes(std::string_view uri) {
+  const size_t comma = uri.find(',');
+  if (!uri.starts_with("data:") || comma == std::string_view::npos ||
+      uri.substr(0, comma).find(";base64") == std::string_view::npos) {
+    return std::nullopt;
+  }
+  std::string bytes;
+  uint32_t bits = 0;
+  int count = 0;
+  for (const char c : uri.substr(comma + 1)) {
+    int value;
+    if (c >= 'A' && c <= 'Z')
+      value = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      value = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      value = c - '0' + 52;
+    else if (c == '+')
+      value = 62;
+    else if (c == '/')
+      value = 63;
+    else if (c == '=')
+      break;
+    else
+      return std::nullopt;
+    bits = bits << 6 | uint32_t(value);
+    if ((count += 6) >= 8) {
+      count -= 8;
+      bytes += static_cast<char>((bits >> count) & 0xFF);
+    }
+  }
+  return bytes;
+}
+
+// What assimp's glTF reader does not survive, refused before it sees the file:
+//  * glTF 1.0, which assimp also reads, with an importer that leaks what it has read whenever
+//    such a file turns out broken. We read glTF 2.0 only: binary version 2, strict JSON (as
+//    glTF requires) with an "asset" "version" of 2.x.
+//  * a strip, fan or loop primitive of fewer vertices than one primitive needs: assimp
+//    computes its face count as count - 2 (or - 1) in unsigned arithmetic and allocates 2^32
+//    faces, or writes past a 0-face array.
+//  * an indexed fan or loop with an index beyond the vertices: assimp drops that face and
+//    later reads the vertex of the face it dropped (a null pointer). Out-of-range indices
+//    are refused in triangles too ("malformed mesh"), after assimp has dropped them. Index
+//    data this does not read (sparse, broken) is refused for fans and loops.
+void CheckGltf(const std::filesystem::path& path) {
+  const std::string extension = LowerCaseExtension(path);
+  if (extension != ".gltf" && extension != ".glb") return;
+  const GltfFile file = ReadGltf(path, extension == ".glb");
+  if (file.json.empty() && extension == ".glb") return;
+  using Json = nlohmann::json;
+  const Json document = Json::parse(file.json, nullptr, false);
+  if (document.is_discarded()) Fail(path, "is not a glTF file: not valid JSON");
+  if (!document.is_object()) Fail(path, "is not a glTF file: the JSON is not an object");
+  // The member `key` of `object` if both exist, else nullptr.
+  const auto member = [](const Json* object, std::string_view key) -> const Json* {
+    if (object == nullptr || !object->is_object()) return nullptr;
+    const auto found = object->find(key);
+    return found == object->end() ? nullptr : &*found;
+  };
+  // Element `index` (a JSON value) of the top-level array `key`, or nullptr.
+  const auto element = [&](std::string_view key, const Json* index) -> const Json* {
+    const Json* array = member(&document, key);
+    if (index == nullptr || !index->is_number_unsigned() || array == nullptr ||
+        !array->is_array() || index->get<uint64_t>() >= array->size()) {
+      return nullptr;
+    }
+    return &(*array)[index->get<size_t>()];
+  };
+  // A non-negative integer member, or nullopt.
+  const auto unsigned_member = [&](const Json* object,
+                                   std::string_view key) -> std::optional<uint64_t> {
+    const Json* value = member(object, key);
+    if (value == nullptr || !value->is_number_unsigned()) return std::nullopt;
+    return value->get<uint64_t>();
+  };
+
+  const Json* version = member(member(&document, "asset"), "version");
+  if (version == nullptr || !version->is_string()) {
+    Fail(path, "is not a glTF 2.0 file: it has no \"asset\" \"version\"");
+  }
+  const std::string& number = version->get_ref<const std::string&>();
+  if (!number.starts_with("2.")) {
+    Fail(path, fmt::format("glTF version {} is not supported (only glTF 2.0)", number));
+  }
+
+  // The largest value of an index accessor, or nullopt where assimp itself refuses the
+  // accessor (or reads it in a way this does not follow, such as sparse).
+  const auto largest_index = [&](const Json* accessor) -> std::optional<uint64_t> {
+    const Json* view = element("bufferViews", member(accessor, "bufferView"));
+    const std::optional<uint64_t> count = unsigned_member(accessor, "count");
+    const std::optional<uint64_t> type = unsigned_member(accessor, "componentType");
+    if (view == nullptr || !count || !type || member(accessor, "sparse") != nullptr) {
+      return std::nullopt;
+    }
+    const uint64_t size = *type == 5121 ? 1 : *type == 5123 ? 2 : *type == 5125 ? 4 : 0;
+    if (size == 0) return std::nullopt;
+    const Json* buffer = element("buffers", member(view, "buffer"));
+    if (buffer == nullptr) return std::nullopt;
+    std::optional<std::string> bytes;
+    const Json* uri = member(buffer, "uri");
+    if (uri == nullptr) {
+      bytes = file.bin;
+    } else if (uri->is_string()) {
+      const std::string& text = uri->get_ref<const std::string&>();
+      bytes = text.starts_with("data:") ? DataUriBytes(text)
+                                        : std::optional(ReadWholeFile(path.parent_path() / text));
+    }
+    const uint64_t stride = unsigned_member(view, "byteStride").value_or(size);
+    const uint64_t start = unsigned_member(view, "byteOffset").value_or(0) +
+                           unsigned_member(accessor, "byteOffset").value_or(0);
+    if (!bytes || stride < size || stride > 255 || *count > bytes->size() ||
+        start > bytes->size() ||
+        (*count > 0 && (*count - 1) * stride + size > bytes->size() - start)) {
+      return std::nullopt;
+    }
+    uint64_t largest = 0;
+    for (uint64_t i = 0; i < *count; ++i) {
+      uint64_t value = 0;
+      for (uint64_t k = size; k-- > 0;) {
+        value = value << 8 | static_cast<unsigned char>((*bytes)[start + i * stride + k]);
+      }
+      largest = std::max(largest, value);
+    }
+    return largest;
+  };
+
+  const Json* meshes = member(&document, "meshes");
+  if (meshes == nullptr || !meshes->is_array()) return;
+  for (size_t m = 0; m < meshes->size(); ++m) {
+    const Json* primitives = member(&(*meshes)[m], "primitives");
+    if (primitives == nullptr || !primitives->is_array()) continue;
+    for (size_t p = 0; p < primitives->size(); ++p) {
+      const Json* primitive = &(*primitives)[p];
+      const std::optional<uint64_t> mode = unsigned_member(primitive, "mode");
+      // LINE_LOOP, LINE_STRIP, TRIANGLE_STRIP, TRIANGLE_FAN
+      const uint64_t needed = mode == 2u || mode == 3u ? 2 : mode == 5u || mode == 6u ? 3 : 0;
+      if (needed == 0) continue;
+      const Json* positions =
+          element("accessors", member(member(primitive, "attributes"), "POSITION"));
+      const Json* indices = member(primitive, "indices");
+      const Json* index_accessor = element("accessors", indices);
+      if (indices != nullptr && index_accessor == nullptr) continue;  // assimp says so
+      const std::optional<uint64_t> count =
+          unsigned_member(indices != nullptr ? index_accessor : positions, "count");
+      const uint64_t vertices = unsigned_member(positions, "count").value_or(0);
+      if (indices == nullptr && !count && positions != nullptr) continue;
+      if (count.value_or(0) < needed) {
+        Fail(path, fmt::format("primitive {} of mesh {} has {} vertices, too few for its mode "
+                               "{} (at least {})",
+                               p, m, count.value_or(0), *mode, needed));
+      }
+      if (index_accessor != nullptr && (mode == 2u || mode == 6u)) {
+        const std::optional<uint64_t> largest = largest_index(index_accessor);
+        if (!largest) {
+          Fail(path, fmt::format("primitive {} of mesh {} is an indexed {} whose indices cannot "
+                                 "be read (a sparse or broken accessor)",
+                                 p, m, mode == 2u ? "line loop" : "triangle fan"));
+        }
+        if (*largest >= vertices) {
+          Fail(path, fmt::format("primitive {} of mesh {} refers to vertex {}, but it has only "
+                                 "{} vertices",
+                                 p, m, *largest, vertices));
+        }
+      }
+    }
+  }
+}
+
+// What assimp's PLY reader does not survive, refused before it sees the file:
+//  * a header that never ends: it loops forever. The header must have a line that starts
+//    (after spaces or tabs) with the token end_header, as the format requires.
+//  * an element declared twice (two "element vertex" lines): it sizes the vertex array by one
+//    declaration and fills it by the other, writing past its end.
+void CheckPlyHeader(const std::filesystem::path& path) {
+  if (LowerCaseExtension(path) != ".ply") return;
+  std::ifstream in(path, std::ios::binary);
+  std::set<std::string> elements;
+  const auto is_blank = [](char c) { return c == ' ' || c == '\t'; };
+  for (std::string text; std::getline(in, text);) {
+    // assimp ends lines at '\r' too.
+    for (size_t begin = 0; begin <= text.size();) {
+      const size_t end = std::min(text.find('\r', begin), text.size());
+      std::string_view line = std::string_view(text).substr(begin, end - begin);
+      begin = end + 1;
+      while (!line.empty() && is_blank(line.front())) line.remove_prefix(1);
+      const auto token_end = [&](size_t from) {
+        size_t at = from;
+        while (at < line.size() && !is_blank(line[at]) && line[at] != '\0') ++at;
+        return at;
+      };
+      const std::string_view first = line.substr(0, token_end(0));
+      if (first == "end_header") return;
+      if (first != "element") continue;
+      std::string_view rest = line.substr(first.size());
+      while (!rest.empty() && is_blank(rest.front())) rest.remove_prefix(1);
+      const std::string name(rest.substr(0, std::min(rest.find_first_of(" \t"), rest.size())));
+      if (!elements.insert(name).second) {
+        Fail(path, fmt::format("is not a valid PLY file: element \"{}\" is declared twice", name));
+      }
+    }
+  }
+  Fail(path, "is not a valid PLY file: its header has no end_header");
+}
+
+// assimp falls back to every importer it has when the one for the extension declines a
+// file, so a broken .glb could reach, say, the OBJ or the MD5 importer. Only the importers of
+// the file's own format stay (for glTF only the 2.0 one: 1.0 is refused in CheckGltf).
+void KeepOnlyImportersFor(Assimp::Importer& importer, const std::filesystem::path& path) {
+  const std::string format = LowerCaseExtension(path).substr(1);
+  std::vector<Assimp::BaseImporter*> others;
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    Assimp::BaseImporter* candidate = importer.GetImporter(i);
+    std::set<std::string> extensions;
+    candidate->GetExtensionList(extensions);
+    const bool gltf1 = std::strcmp(candidate->GetInfo()->mName, "glTF Importer") == 0;
+    if (extensions.count(format) == 0 || gltf1) others.push_back(candidate);
+  }
+  for (Assimp::BaseImporter* other : others) {
+    importer.UnregisterLoader(other);
+    delete other;  // unregistering hands it back
+  }
+}
+
 // Row-major 3x4 affine map in double, so chaining node and user transforms loses nothing.
 struct Affine {
   std::array<std::array<double, 4>, 3> m{};
@@ -168,6 +438,29 @@ struct Affine {
 
 std::string MeshLabel(const aiMesh& mesh) {
   return mesh.mName.length > 0 ? fmt::format("mesh \"{}\"", mesh.mName.C_Str()) : "a mesh";
+}
+
+// assimp's Triangulate asserts (aborting the program, in Debian's build) that a mesh whose
+// primitive types include polygons has some, which importers do not ensure for broken files
+// (a PLY face with no corners is typed a polygon) and validation does not check. Faces with no
+// corners are refused and the types are recomputed from the faces.
+void CheckFacesAndRepairPrimitiveTypes(const std::filesystem::path& path, const aiScene& scene) {
+  for (unsigned int i = 0; i < scene.mNumMeshes; ++i) {
+    aiMesh* mesh = scene.mMeshes[i];  // owned by the importer, not const
+    if (mesh == nullptr) continue;
+    unsigned int types = 0;
+    for (unsigned int f = 0; f < mesh->mNumFaces; ++f) {
+      const unsigned int corners = mesh->mFaces[f].mNumIndices;
+      if (corners == 0) {
+        Fail(path, fmt::format("face {} of {} has no vertices", f, MeshLabel(*mesh)));
+      }
+      types |= corners == 1   ? aiPrimitiveType_POINT
+               : corners == 2 ? aiPrimitiveType_LINE
+               : corners == 3 ? aiPrimitiveType_TRIANGLE
+                              : aiPrimitiveType_POLYGON;
+    }
+    mesh->mPrimitiveTypes = types;
+  }
 }
 
 // One mesh of the file reduced to the vertices its triangles use, exact duplicates merged.
@@ -351,6 +644,7 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
 
   std::string dropped_data_warning;
   Assimp::Importer importer;
+  KeepOnlyImportersFor(importer, path);
   // Everything but positions and normals only costs memory.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
                               aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
@@ -362,12 +656,17 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
   result.source = path.string();
   result.material = material;
   try {
+    CheckGltf(path);
+    CheckPlyHeader(path);
     const DroppedDataLogger::Capture capture(&dropped_data_warning);
     // Validation runs first, before any other step touches the data. Points and lines survive
     // Triangulate and are skipped below; vertices only they use are never copied.
-    const aiScene* scene =
-        importer.ReadFile(path.string(), aiProcess_ValidateDataStructure |
-                                             aiProcess_RemoveComponent | aiProcess_Triangulate);
+    // The other steps run once the faces are checked (CheckFacesAndRepairPrimitiveTypes).
+    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+    if (scene != nullptr) {
+      CheckFacesAndRepairPrimitiveTypes(path, *scene);
+      scene = importer.ApplyPostProcessing(aiProcess_RemoveComponent | aiProcess_Triangulate);
+    }
     if (scene == nullptr) {
       const std::string reason = importer.GetErrorString();
       // How validation words a file without faces (e.g. only "v" lines) or without meshes.
