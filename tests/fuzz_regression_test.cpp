@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(SavedInputs, FuzzRegression, ::testing::ValuesIn(SavedI
                            return name;
                          });
 
-TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 11u) << kFuzzData; }
+TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 12u) << kFuzzData; }
 
 // The findings one by one, with the message each now ends in.
 
@@ -172,6 +172,34 @@ TEST(FuzzFinding, GltfLineLoopIndexOutOfRangeIsRefused) {
       << message;
   message = ReplayFile("fuzz_mesh_gltf", "line-loop-unreadable-indices.gltf");
   EXPECT_TRUE(Contains(message, "is an indexed line loop whose indices cannot be read")) << message;
+}
+
+TEST(FuzzFinding, GltfAccessorPastItsBufferViewIsRefused) {
+  // assimp checked the buffer view but not the accessor's byteOffset: a heap read past the
+  // end of the buffer.
+  const std::string message = ReplayFile("fuzz_mesh_glb", "accessor-past-buffer-view.glb");
+  EXPECT_TRUE(Contains(message, "accessor 2 needs 289 bytes of its buffer view, which has 288"))
+      << message;
+}
+
+TEST(FuzzFinding, ValidStripsFansAndLoopsStillLoad) {
+  // The checks above read the index data of fans and loops; valid ones pass them.
+  const fs::path models = "/usr/share/assimp/models/glTF2/glTF-Asset-Generator/Mesh_PrimitiveMode";
+  if (!fs::is_directory(models)) GTEST_SKIP() << models << " is missing (assimp-testmodels)";
+  for (const char* fan_or_strip : {"Mesh_PrimitiveMode_04.gltf", "Mesh_PrimitiveMode_05.gltf",
+                                   "Mesh_PrimitiveMode_11.gltf", "Mesh_PrimitiveMode_12.gltf"}) {
+    EXPECT_FALSE(LoadMeshFile(models / fan_or_strip, Transform{}, 0).triangles.empty())
+        << fan_or_strip;
+  }
+  for (const char* lines : {"Mesh_PrimitiveMode_02.gltf", "Mesh_PrimitiveMode_03.gltf",
+                            "Mesh_PrimitiveMode_09.gltf", "Mesh_PrimitiveMode_10.gltf"}) {
+    try {
+      LoadMeshFile(models / lines, Transform{}, 0);
+      ADD_FAILURE() << lines << " has no triangles but loaded";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(Contains(e.what(), "contains no triangles")) << e.what();
+    }
+  }
 }
 
 TEST(FuzzFinding, AssimpLeaksEndInAnInputError) {

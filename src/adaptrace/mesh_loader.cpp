@@ -189,6 +189,8 @@ std::optional<std::string> DataUriBytes(std::string_view uri) {
 //  * a strip, fan or loop primitive of fewer vertices than one primitive needs: assimp
 //    computes its face count as count - 2 (or - 1) in unsigned arithmetic and allocates 2^32
 //    faces, or writes past a 0-face array.
+//  * an accessor reaching past the end of its buffer view: assimp checks the view but not
+//    the accessor's own byteOffset, and reads past the end of the buffer.
 //  * an indexed fan or loop with an index beyond the vertices: assimp drops that face and
 //    later reads the vertex of the face it dropped (a null pointer). Out-of-range indices
 //    are refused in triangles too ("malformed mesh"), after assimp has dropped them. Index
@@ -275,6 +277,56 @@ void CheckGltf(const std::filesystem::path& path) {
     return largest;
   };
 
+  // Every accessor within its buffer view (the glTF rule; assimp misses the accessor's own
+  // byteOffset and reads past the end of the buffer).
+  if (const Json* accessors = member(&document, "accessors");
+      accessors != nullptr && accessors->is_array()) {
+    for (size_t a = 0; a < accessors->size(); ++a) {
+      const Json* accessor = &(*accessors)[a];
+      const Json* view = element("bufferViews", member(accessor, "bufferView"));
+      const std::optional<uint64_t> count = unsigned_member(accessor, "count");
+      const std::optional<uint64_t> component = unsigned_member(accessor, "componentType");
+      const Json* type = member(accessor, "type");
+      const std::optional<uint64_t> view_length = unsigned_member(view, "byteLength");
+      if (view == nullptr || !count || *count == 0 || !component || type == nullptr ||
+          !type->is_string() || !view_length) {
+        continue;
+      }
+      const uint64_t component_size = *component == 5120 || *component == 5121   ? 1
+                                      : *component == 5122 || *component == 5123 ? 2
+                                      : *component == 5125 || *component == 5126 ? 4
+                                                                                 : 0;
+      const std::string& name = type->get_ref<const std::string&>();
+      const uint64_t components = name == "SCALAR"                   ? 1
+                                  : name == "VEC2"                   ? 2
+                                  : name == "VEC3"                   ? 3
+                                  : name == "VEC4" || name == "MAT2" ? 4
+                                  : name == "MAT3"                   ? 9
+                                  : name == "MAT4"                   ? 16
+                                                                     : 0;
+      const uint64_t size = component_size * components;
+      if (size == 0 || *count > (uint64_t(1) << 32)) continue;
+      const uint64_t stride = unsigned_member(view, "byteStride").value_or(size);
+      const uint64_t end = unsigned_member(accessor, "byteOffset").value_or(0) +
+                           (*count - 1) * std::max(stride, size) + size;
+      if (end > *view_length) {
+        Fail(path, fmt::format("accessor {} needs {} bytes of its buffer view, which has {}", a,
+                               end, *view_length));
+      }
+    }
+  }
+
+  // Whether the accessor's data is in a separate file that is not there (assimp says so).
+  const auto external_buffer_missing = [&](const Json* accessor) {
+    const Json* view = element("bufferViews", member(accessor, "bufferView"));
+    const Json* uri = member(element("buffers", member(view, "buffer")), "uri");
+    if (uri == nullptr || !uri->is_string()) return false;
+    const std::string& text = uri->get_ref<const std::string&>();
+    std::error_code error;
+    return !text.starts_with("data:") &&
+           !std::filesystem::is_regular_file(path.parent_path() / text, error);
+  };
+
   const Json* meshes = member(&document, "meshes");
   if (meshes == nullptr || !meshes->is_array()) return;
   for (size_t m = 0; m < meshes->size(); ++m) {
@@ -300,7 +352,8 @@ void CheckGltf(const std::filesystem::path& path) {
                                "{} (at least {})",
                                p, m, count.value_or(0), *mode, needed));
       }
-      if (index_accessor != nullptr && (mode == 2u || mode == 6u)) {
+      if (index_accessor != nullptr && (mode == 2u || mode == 6u) &&
+          !external_buffer_missing(index_accessor)) {
         const std::optional<uint64_t> largest = largest_index(index_accessor);
         if (!largest) {
           Fail(path, fmt::format("primitive {} of mesh {} is an indexed {} whose indices cannot "
