@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <regex>
 
 #include "cli_support.h"
 
@@ -128,20 +127,17 @@ TEST(CompareCli, TinyCompareWritesAConsistentReportAndReusesTheReference) {
   EXPECT_NE(html.find("(a) Perfect shadows\u2014no soft shadows \u2014 "), std::string::npos);
   EXPECT_NE(html.find("(b) 16 shadow rays per point \u2014 "), std::string::npos);
   EXPECT_NE(html.find("(d) TPM, \u03b5 = 0.05 \u2014 "), std::string::npos);
-  const std::regex img("<img [^>]*>");
   int images = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
-       ++it, ++images) {
-    const std::string tag = it->str();
+  for (size_t at = html.find("<img "); at != std::string::npos;
+       at = html.find("<img ", at + 1), ++images) {
+    const std::string tag = html.substr(at, html.find('>', at) - at + 1);
     EXPECT_NE(tag.find(" width=\""), std::string::npos) << tag;
     EXPECT_NE(tag.find(" height=\""), std::string::npos) << tag;
-    const std::smatch src = [&] {
-      std::smatch m;
-      std::regex_search(tag, m, std::regex("src=\"([^\"]+)\""));
-      return m;
-    }();
-    ASSERT_EQ(src.size(), 2u) << tag;
-    EXPECT_TRUE(std::filesystem::exists(out / src[1].str())) << tag;
+    const size_t src = tag.find(" src=\"");
+    ASSERT_NE(src, std::string::npos) << tag;
+    const size_t start = src + 6;
+    EXPECT_TRUE(std::filesystem::exists(out / tag.substr(start, tag.find('"', start) - start)))
+        << tag;
   }
   EXPECT_EQ(images, 4 + 1 + 4 + 2);  // renders, reference, heatmaps, the compare view's two
   for (const char* remote : {"src=\"http", "href=\"http", "src=\"//", "href=\"//", "@import"})
