@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(SavedInputs, FuzzRegression, ::testing::ValuesIn(SavedI
                            return name;
                          });
 
-TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 12u) << kFuzzData; }
+TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 13u) << kFuzzData; }
 
 // The findings one by one, with the message each now ends in.
 
@@ -138,6 +138,13 @@ TEST(FuzzFinding, PlyHeaderWithoutEndIsRefusedInsteadOfHanging) {
   // assimp's PLY header parser loops forever at the end of a file without end_header.
   const std::string message = ReplayFile("fuzz_mesh_ply", "no-end-header.ply");
   EXPECT_TRUE(Contains(message, "its header has no end_header")) << message;
+}
+
+TEST(FuzzFinding, PlyElementCountBeyondTheFileIsRefused) {
+  // assimp read 4294967295 faces from a file of 252 bytes, one empty read at a time.
+  const std::string message = ReplayFile("fuzz_mesh_ply", "face-count-beyond-file.ply");
+  EXPECT_TRUE(Contains(message, "4294967295 \"face\" elements cannot fit in its 252 bytes"))
+      << message;
 }
 
 TEST(FuzzFinding, PlyElementDeclaredTwiceIsRefused) {

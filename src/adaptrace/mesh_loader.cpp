@@ -12,6 +12,7 @@
 #include <assimp/Logger.hpp>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -373,11 +374,15 @@ void CheckGltf(const std::filesystem::path& path) {
 // What assimp's PLY reader does not survive, refused before it sees the file:
 //  * a header that never ends: it loops forever. The header must have a line that starts
 //    (after spaces or tabs) with the token end_header, as the format requires.
+//  * more elements than the file has bytes (each takes at least one): it loops that many
+//    times (4294967295 faces in a file of 252 bytes took minutes).
 //  * an element declared twice (two "element vertex" lines): it sizes the vertex array by one
 //    declaration and fills it by the other, writing past its end.
 void CheckPlyHeader(const std::filesystem::path& path) {
   if (LowerCaseExtension(path) != ".ply") return;
   std::ifstream in(path, std::ios::binary);
+  std::error_code size_error;
+  const uintmax_t file_size = std::filesystem::file_size(path, size_error);
   std::set<std::string> elements;
   const auto is_blank = [](char c) { return c == ' ' || c == '\t'; };
   for (std::string text; std::getline(in, text);) {
@@ -400,6 +405,15 @@ void CheckPlyHeader(const std::filesystem::path& path) {
       const std::string name(rest.substr(0, std::min(rest.find_first_of(" \t"), rest.size())));
       if (!elements.insert(name).second) {
         Fail(path, fmt::format("is not a valid PLY file: element \"{}\" is declared twice", name));
+      }
+      rest.remove_prefix(name.size());
+      while (!rest.empty() && is_blank(rest.front())) rest.remove_prefix(1);
+      uint64_t count = 0;
+      const auto parsed = std::from_chars(rest.data(), rest.data() + rest.size(), count);
+      if (parsed.ec == std::errc() && count > file_size) {
+        Fail(path, fmt::format("is not a valid PLY file: {} \"{}\" elements cannot fit in "
+                               "its {} bytes",
+                               count, name, file_size));
       }
     }
   }
