@@ -8,5 +8,9 @@ target_link_libraries(adaptrace_bench PRIVATE adaptrace_core benchmark::benchmar
 add_executable(adaptrace_quality_bench quality_bench.cpp)
 target_link_libraries(adaptrace_quality_bench PRIVATE adaptrace_core CLI11::CLI11)
 
-set_target_properties(adaptrace_bench adaptrace_quality_bench PROPERTIES
+# Speed of each uniform distributed effect against raw Embree on the same rays (issue 3).
+add_executable(adaptrace_effects_bench effects_bench.cpp)
+target_link_libraries(adaptrace_effects_bench PRIVATE adaptrace_core CLI11::CLI11)
+
+set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,414 @@
+// Speed of each distributed effect at uniform N rays (issue 3, "Speed"): one small built-in
+// scene per effect, rendered end to end, against raw Embree tracing exactly the same rays.
+//
+//   build/adaptrace_effects_bench [--effects aa,shadows,glossy,motion,dof]
+//                                 [--width 160 --height 120] [--rays 256] [--threads 1]
+//                                 [--repeats 3] [--reference-rays 1024] [--no-error]
+//                                 [--markdown]
+//
+// Per effect:
+//   render     Render() end to end, wall time (the fastest of --repeats), rays by kind from
+//              the film, rays/s.
+//   raw Embree the same rays, recorded during one extra one-thread render with
+//              Accelerator::SetThreadRayLog and replayed with no shading (camera packets as
+//              8-wide packets, the rest one ray at a time), on --threads threads.
+//   Embree %   replay time / render time: the share of the render spent in Embree (ray
+//              setup included, hit decoding not). It is also the renderer's rays/s as a
+//              share of raw Embree rays/s for the same rays (the issue asks >= 80%); shading
+//              (everything else: sampling, hit decoding, BRDFs, light sampling, counting) is
+//              100% minus that.
+//   error      relMSE and RMSE against a converged reference (the effect's uniform method,
+//              stratified for aa, at --reference-rays), cached like `adaptrace compare`'s.
+// A second table gives raw Embree Mrays/s by kind of query: the replayed camera packets,
+// single closest-hit and occlusion rays, and incoherent rays (random origins in the scene's
+// bounds, random directions for closest hit, random segments inside the bounds for
+// occlusion), traced one at a time: the baseline for "incoherent rays are slower".
+//
+// Threads default to 1 so the numbers are per core. Only the render is timed in `render`;
+// recording, replays and the reference are outside it.
+
+#include <adaptrace/builtin_scenes.h>
+#include <adaptrace/method_comparison.h>
+#include <adaptrace/renderer.h>
+#include <adaptrace/scene.h>
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+
+namespace adaptrace {
+namespace {
+
+struct EffectBench {
+  Effect effect;
+  const char* scene;  // builtin:NAME
+  const char* what;   // the scene change, if any
+};
+
+// The paper's figure scenes for the four effects it has; depth of field (its further work)
+// on the default scene with a thin lens focused on the target (the spheres' plane).
+const EffectBench kBenches[] = {
+    {Effect::kAa, "fig3", "scene's 4 uniform shadow rays per point kept"},
+    {Effect::kShadows, "fig5", ""},
+    {Effect::kGlossy, "fig7", ""},
+    {Effect::kMotion, "fig8", ""},
+    {Effect::kDof, "default", "aperture radius 0.15, focus on the target"},
+};
+constexpr float kDofAperture = 0.15f;
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The fastest of `repeats` runs of `run` (the machine is shared: the minimum is the least
+// disturbed run).
+double FastestSeconds(int repeats, const std::function<void()>& run) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < std::max(1, repeats); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    run();
+    best = std::min(best, Seconds(start));
+  }
+  return best;
+}
+
+// Replays `log` on `threads` threads (split in 1000ths, as the Google Benchmark does).
+double ReplaySeconds(const Accelerator& accelerator, const Accelerator::RayLog& log,
+                     int threads, int repeats) {
+  tbb::task_arena arena(threads);
+  std::atomic<size_t> hits{0};
+  const double seconds = FastestSeconds(repeats, [&] {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+        hits += accelerator.Replay(log, r.begin(), r.end());
+      });
+    });
+  });
+  return seconds;
+}
+
+struct Box {
+  Vec3 lo{std::numeric_limits<float>::infinity()};
+  Vec3 hi{-std::numeric_limits<float>::infinity()};
+  void Add(const Vec3& p) { lo = Min(lo, p), hi = Max(hi, p); }
+};
+
+// Everything a ray can hit, over the whole shutter.
+Box SceneBounds(const SceneDescription& scene) {
+  Box box;
+  const CameraDescription& c = scene.camera;
+  const auto add_moving = [&](const Vec3& p, const Vec3& velocity) {
+    box.Add(p + velocity * c.shutter_open);
+    box.Add(p + velocity * c.shutter_close);
+  };
+  for (const Sphere& s : scene.spheres)
+    for (float sign : {-1.0f, 1.0f}) add_moving(s.center + Vec3(sign * s.radius), s.velocity);
+  for (const Quad& q : scene.quads)
+    for (const Vec3& p : {q.corner, q.corner + q.edge_u, q.corner + q.edge_v,
+                          q.corner + q.edge_u + q.edge_v})
+      add_moving(p, q.velocity);
+  for (const QuadLight& l : scene.quad_lights)
+    for (const Vec3& p : {l.corner, l.corner + l.edge_u + l.edge_v}) box.Add(p);
+  for (const TriangleMesh& m : scene.meshes)
+    for (const Vec3& p : m.positions) add_moving(p, m.velocity);
+  return box;
+}
+
+// Raw Embree on incoherent rays, one at a time: closest hit from a random point in the
+// bounds in a uniformly random direction, and occlusion of the segment between two random
+// points in the bounds (shadow rays are segments too). Random times over the shutter.
+struct IncoherentRates {
+  double closest_mrays_per_s = 0, occlusion_mrays_per_s = 0;
+  double closest_hit_share = 0, occluded_share = 0;
+};
+
+IncoherentRates MeasureIncoherent(const Scene& scene, int count, int threads, int repeats) {
+  const Box box = SceneBounds(scene.description());
+  const RandomStream random(0x1c0e7e47);
+  const auto point = [&](int i, uint32_t dimension) {
+    return Vec3(box.lo.x + (box.hi.x - box.lo.x) * random.Uniform(i, dimension),
+                box.lo.y + (box.hi.y - box.lo.y) * random.Uniform(i, dimension + 1),
+                box.lo.z + (box.hi.z - box.lo.z) * random.Uniform(i, dimension + 2));
+  };
+  std::vector<Ray> closest(count), segments(count);
+  for (int i = 0; i < count; ++i) {
+    const float z = 1 - 2 * random.Uniform(i, 3), phi = 2 * kPi * random.Uniform(i, 4);
+    const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+    closest[i].origin = point(i, 0);
+    closest[i].direction = Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    closest[i].time = random.Uniform(i, 5);
+    segments[i].origin = point(i, 6);
+    segments[i].direction = point(i, 9) - segments[i].origin;  // t in (0, 1) spans it
+    segments[i].tmax = 1;
+    segments[i].time = closest[i].time;
+  }
+  const Accelerator& accelerator = scene.accelerator();
+  tbb::task_arena arena(threads);
+  const auto trace = [&](const std::vector<Ray>& rays, bool occlusion, size_t* hits) {
+    std::atomic<size_t> total{0};
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const auto& r) {
+        size_t n = 0;
+        for (size_t i = r.begin(); i != r.end(); ++i)
+          n += occlusion ? accelerator.OccludedRaw(rays[i]) : accelerator.IntersectRaw(rays[i]);
+        total += n;
+      });
+    });
+    *hits = total.load();
+  };
+  IncoherentRates rates;
+  size_t hits = 0;
+  rates.closest_mrays_per_s =
+      count / FastestSeconds(repeats, [&] { trace(closest, false, &hits); }) / 1e6;
+  rates.closest_hit_share = static_cast<double>(hits) / count;
+  rates.occlusion_mrays_per_s =
+      count / FastestSeconds(repeats, [&] { trace(segments, true, &hits); }) / 1e6;
+  rates.occluded_share = static_cast<double>(hits) / count;
+  return rates;
+}
+
+struct EffectResult {
+  const EffectBench* bench = nullptr;
+  int width = 0, height = 0;
+  RayCounts rays;
+  double render_seconds = 0, replay_seconds = 0;
+  size_t logged_rays = 0;
+  // Raw Embree Mrays/s of the replayed rays by kind.
+  double packet_mrays_per_s = 0, closest_mrays_per_s = 0, occlusion_mrays_per_s = 0;
+  size_t packet_rays = 0, closest_rays = 0, occlusion_rays = 0;
+  IncoherentRates incoherent;
+  bool has_error = false;
+  double rel_mse = 0, rmse = 0;
+  std::string reference_note;
+
+  double pixels() const { return static_cast<double>(width) * height; }
+  double render_mrays_per_s() const { return rays.total() / render_seconds / 1e6; }
+  double raw_mrays_per_s() const { return logged_rays / replay_seconds / 1e6; }
+  double embree_share() const { return replay_seconds / render_seconds; }
+};
+
+struct Options {
+  int width = 160, height = 120, rays = 256, threads = 1, repeats = 3;
+  int reference_rays = 1024, reference_threads = 0, incoherent_rays = 1 << 20;
+  bool no_error = false, render_only = false, markdown = false;
+  std::string cache = "build/reference-cache";
+};
+
+EffectResult RunEffect(const EffectBench& bench, const Options& o) {
+  SceneDescription description = MakeBuiltinScene(bench.scene);
+  description.image = {o.width, o.height};
+  if (bench.effect == Effect::kDof) description.camera.aperture_radius = kDofAperture;
+  // The scene's own settings, with its effect uniform at N rays (as the quality bench).
+  RenderSettings settings = description.render;
+  settings[bench.effect].method = Method::kUniform;
+  settings[bench.effect].rays = o.rays;
+  const Scene scene(description);
+  RenderOptions options;
+  options.settings = settings;
+  options.threads = o.threads;
+
+  EffectResult result;
+  result.bench = &bench;
+  result.width = o.width, result.height = o.height;
+  std::optional<RenderResult> last;
+  result.render_seconds = FastestSeconds(o.repeats, [&] { last = Render(scene, options); });
+  result.rays = last->rays();
+  if (o.render_only) return result;
+
+  // Every ray of one render, on one thread: the ray log is per thread, and a one-thread
+  // arena runs the render on the calling thread.
+  Accelerator::RayLog log;
+  {
+    RenderOptions recording = options;
+    recording.threads = 1;
+    Accelerator::SetThreadRayLog(&log);
+    Render(scene, recording);
+    Accelerator::SetThreadRayLog(nullptr);
+  }
+  result.logged_rays = log.size();
+  result.replay_seconds = ReplaySeconds(scene.accelerator(), log, o.threads, o.repeats);
+  {  // The same rays by kind: camera packets, single closest hits, occlusion.
+    Accelerator::RayLog part;
+    part.packets = std::move(log.packets);
+    result.packet_rays = part.size();
+    const double packets = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
+    part.packets.clear();
+    part.packets.shrink_to_fit();
+    part.closest = std::move(log.closest);
+    result.closest_rays = part.size();
+    const double closest = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
+    part.closest.clear();
+    part.closest.shrink_to_fit();
+    part.occlusion = std::move(log.occlusion);
+    result.occlusion_rays = part.size();
+    const double occlusion = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
+    const auto rate = [](size_t n, double s) { return n ? n / s / 1e6 : 0.0; };
+    result.packet_mrays_per_s = rate(result.packet_rays, packets);
+    result.closest_mrays_per_s = rate(result.closest_rays, closest);
+    result.occlusion_mrays_per_s = rate(result.occlusion_rays, occlusion);
+  }
+  result.incoherent = MeasureIncoherent(scene, o.incoherent_rays, o.threads, o.repeats);
+
+  if (!o.no_error) {
+    RenderOptions reference_options = options;
+    reference_options.threads = o.reference_threads;  // the image does not depend on it
+    bool rendered = false;
+    const auto start = std::chrono::steady_clock::now();
+    const Image reference = ReferenceImage(scene, bench.effect, {o.reference_rays, o.cache},
+                                           reference_options, &rendered);
+    result.reference_note = fmt::format("{} {} rays, {} ({:.1f} s)",
+                                        bench.effect == Effect::kAa ? "stratified" : "uniform",
+                                        o.reference_rays, rendered ? "rendered" : "cached",
+                                        Seconds(start));
+    const ImageErrors errors = CompareImages(last->film.ToImage(), reference);
+    result.has_error = true;
+    result.rel_mse = errors.rel_mse;
+    result.rmse = errors.rmse;
+  }
+  return result;
+}
+
+std::string LoadAverage() {
+  std::ifstream file("/proc/loadavg");
+  double one = 0, five = 0, fifteen = 0;
+  if (!(file >> one >> five >> fifteen)) return "unknown";
+  return fmt::format("{:.2f} {:.2f} {:.2f}", one, five, fifteen);
+}
+
+void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
+  const bool md = o.markdown;
+  // Columns separated by " | " in markdown, by spaces otherwise.
+  std::vector<size_t> widths;  // of the header being printed: plain columns fit it
+  const auto row = [&](const std::vector<std::string>& cells) {
+    if (widths.size() != cells.size())
+      for (const std::string& cell : cells) widths.push_back(cell.size());
+    std::string line = md ? "| " : "";
+    for (size_t i = 0; i < cells.size(); ++i) {
+      if (md)
+        line += cells[i] + " |" + (i + 1 < cells.size() ? " " : "");
+      else
+        line += i == 0 ? fmt::format("{:<8}", cells[i])
+                       : fmt::format(" {:>{}}", cells[i], std::max<size_t>(10, widths[i]));
+    }
+    fmt::print("{}\n", line);
+  };
+  const auto rule = [&](size_t columns) {
+    if (!md) return;
+    std::string line = "|";
+    for (size_t i = 0; i < columns; ++i) line += "---|";
+    fmt::print("{}\n", line);
+  };
+  const auto error = [](const EffectResult& r, double value) {
+    return r.has_error ? fmt::format("{:.2e}", value) : std::string("-");
+  };
+
+  fmt::print("\nRender vs raw Embree, uniform {} rays, {}x{}, {} thread(s), fastest of {}\n\n",
+             o.rays, o.width, o.height, o.threads, o.repeats);
+  const std::vector<std::string> header = {
+      "effect", "scene", "time s", "rays/px", "camera", "shadow", "refl+refr", "Mrays/s",
+      "raw Mrays/s", "Embree %", "shading %", "relMSE", "RMSE"};
+  row(header);
+  rule(header.size());
+  for (const EffectResult& r : results) {
+    const bool replayed = r.logged_rays > 0;
+    row({std::string(EffectName(r.bench->effect)), r.bench->scene,
+         fmt::format("{:.3f}", r.render_seconds), fmt::format("{:.1f}", r.rays.total() / r.pixels()),
+         fmt::format("{}", r.rays.camera), fmt::format("{}", r.rays.shadow),
+         fmt::format("{}", r.rays.reflection + r.rays.refraction),
+         fmt::format("{:.2f}", r.render_mrays_per_s()),
+         replayed ? fmt::format("{:.2f}", r.raw_mrays_per_s()) : "-",
+         replayed ? fmt::format("{:.0f}", 100 * r.embree_share()) : "-",
+         replayed ? fmt::format("{:.0f}", 100 * (1 - r.embree_share())) : "-", error(r, r.rel_mse),
+         error(r, r.rmse)});
+  }
+  if (results.empty() || results[0].logged_rays == 0) return;
+
+  fmt::print("\nRaw Embree Mrays/s by kind, {} thread(s): the replayed rays of each render, "
+             "and {} incoherent rays (hit/occluded share in brackets)\n\n",
+             o.threads, o.incoherent_rays);
+  const std::vector<std::string> kinds = {"effect",       "scene",       "camera packets",
+                                          "single closest", "shadow occl.", "random closest",
+                                          "random occl."};
+  widths.clear();
+  row(kinds);
+  rule(kinds.size());
+  const auto rate = [](size_t n, double mrays) {
+    return n ? fmt::format("{:.2f}", mrays) : std::string("-");
+  };
+  for (const EffectResult& r : results)
+    row({std::string(EffectName(r.bench->effect)), r.bench->scene,
+         rate(r.packet_rays, r.packet_mrays_per_s), rate(r.closest_rays, r.closest_mrays_per_s),
+         rate(r.occlusion_rays, r.occlusion_mrays_per_s),
+         fmt::format("{:.2f} ({:.0f}%)", r.incoherent.closest_mrays_per_s,
+                     100 * r.incoherent.closest_hit_share),
+         fmt::format("{:.2f} ({:.0f}%)", r.incoherent.occlusion_mrays_per_s,
+                     100 * r.incoherent.occluded_share)});
+
+  fmt::print("\n");
+  for (const EffectResult& r : results) {
+    if (r.logged_rays != r.rays.total())
+      fmt::print("warning: {}: the ray log has {} rays, the film counted {}\n",
+                 EffectName(r.bench->effect), r.logged_rays, r.rays.total());
+    if (*r.bench->what) fmt::print("{}: {}\n", EffectName(r.bench->effect), r.bench->what);
+    if (!r.reference_note.empty())
+      fmt::print("{} reference: {}\n", EffectName(r.bench->effect), r.reference_note);
+  }
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"adaptrace effects benchmark: uniform distributed effects vs raw Embree"};
+  Options o;
+  std::vector<std::string> effects = {"aa", "shadows", "glossy", "motion", "dof"};
+  app.add_option("--effects", effects, "Effects to run")->delimiter(',');
+  app.add_option("--width", o.width)->check(CLI::PositiveNumber);
+  app.add_option("--height", o.height)->check(CLI::PositiveNumber);
+  app.add_option("--rays", o.rays, "N of the uniform method")->check(CLI::Range(1, kMaxRaysPerPoint));
+  app.add_option("--threads", o.threads, "Render and replay threads (1: numbers per core)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--repeats", o.repeats, "Timed runs of each measurement; the fastest counts")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--reference-rays", o.reference_rays, "Rays of the converged reference");
+  app.add_option("--reference-threads", o.reference_threads, "Threads of the reference (0: all)");
+  app.add_option("--cache", o.cache, "Folder for cached references");
+  app.add_option("--incoherent-rays", o.incoherent_rays, "Random rays per scene and query kind")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-error", o.no_error, "Skip the reference and the error columns");
+  app.add_flag("--render-only", o.render_only,
+               "Only the timed renders (no replay, reference or incoherent rays): for profiling");
+  app.add_flag("--markdown", o.markdown, "Print the tables as markdown");
+  CLI11_PARSE(app, argc, argv);
+  for (const std::string& name : effects)
+    if (!FindEffect(name)) {
+      fmt::print(stderr, "error: --effects: no effect \"{}\" (aa, shadows, glossy, motion, dof)\n",
+                 name);
+      return 2;
+    }
+
+  fmt::print("load average at start: {}\n", LoadAverage());
+  std::vector<EffectResult> results;
+  for (const EffectBench& bench : kBenches) {
+    if (std::find(effects.begin(), effects.end(), EffectName(bench.effect)) == effects.end())
+      continue;
+    fmt::print("{} on builtin:{} ...\n", EffectName(bench.effect), bench.scene);
+    std::fflush(stdout);
+    results.push_back(RunEffect(bench, o));
+  }
+  PrintTables(results, o);
+  fmt::print("load average at end: {}\n", LoadAverage());
+  return 0;
+}
+
+}  // namespace
+}  // namespace adaptrace
+
+int main(int argc, char** argv) { return adaptrace::Main(argc, argv); }
