@@ -1,5 +1,6 @@
 #include <adaptrace/adaptive.h>
 #include <adaptrace/direct_lighting.h>
+#include <adaptrace/effect_timer.h>
 #include <adaptrace/lights.h>
 #include <adaptrace/materials.h>
 #include <adaptrace/sample_streams.h>
@@ -59,6 +60,8 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
   const int shadow_rays_before = static_cast<int>(counts.rays.shadow);
   LightEstimate estimate;
   switch (shadows_.method) {
+  const bool timed = shadows_.method != Method::kOff;
+  const EffectTimer timer(timed ? EffectTimer::Bit(Effect::kShadows) : 0);
     case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
       estimate.sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
       break;

@@ -1,5 +1,6 @@
 #include <adaptrace/adaptive.h>
 #include <adaptrace/dielectric.h>
+#include <adaptrace/effect_timer.h>
 #include <adaptrace/integrator.h>
 #include <adaptrace/materials.h>
 #include <adaptrace/sample_streams.h>
@@ -110,6 +111,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
 
   const EffectSettings& glossy = settings_.glossy;
   Rgb sum(0.0f);
+  const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   int drawn = 0;
   const auto draw = [&](int begin, int end) {
     for (int k = begin; k < end; ++k) sum += trace(k);

@@ -1,4 +1,5 @@
 #include <adaptrace/adaptive.h>
+#include <adaptrace/effect_timer.h>
 #include <adaptrace/pixel_estimator.h>
 #include <adaptrace/sample_streams.h>
 
@@ -18,7 +19,10 @@ PixelEstimator::PixelEstimator(const Scene& scene, const RenderSettings& setting
       integrator_(scene, settings),
       sampler_(settings),
       one_ray_per_pixel_(sampler_.samples_per_pixel() == 1 && !IsAdaptive(settings.aa.method) &&
-                         !IsAdaptive(settings.motion.method)) {}
+                         !IsAdaptive(settings.motion.method)) {
+  for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+    if (settings[e].method != Method::kOff) pixel_timer_mask_ |= EffectTimer::Bit(e);
+}
 
 void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const {
   counts.rays.camera += camera_rays;
@@ -27,6 +31,7 @@ void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool 
 }
 
 Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
+  const EffectTimer timer(pixel_timer_mask_);
   const RandomStream pixel = PixelStream(seed_, x, y);
   switch (settings_.aa.method) {
     case Method::kFum:

@@ -30,6 +30,8 @@ class PixelEstimator {
   // Whether pixels must go one by one (adaptive or several samples per pixel); otherwise
   // one camera ray per pixel, which the renderer traces in packets across pixels.
   bool OneRayPerPixel() const { return one_ray_per_pixel_; }
+  // EffectTimer mask of the pixel effects (aa, motion, dof) that are on.
+  uint32_t PixelTimerMask() const { return pixel_timer_mask_; }
   const Integrator& integrator() const { return integrator_; }
   const PixelSampler& sampler() const { return sampler_; }
 
@@ -52,6 +54,7 @@ class PixelEstimator {
   Integrator integrator_;
   PixelSampler sampler_;
   bool one_ray_per_pixel_;
+  uint32_t pixel_timer_mask_ = 0;
 };
 
 }  // namespace adaptrace

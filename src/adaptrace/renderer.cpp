@@ -4,6 +4,7 @@
 #include <adaptrace/renderer.h>
 #include <adaptrace/sample_streams.h>
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -83,6 +84,7 @@ class TileRenderer {
     {
       for (int x_start = x0; x_start < x1; x_start += kPacket) {
         const int count = std::min(kPacket, x1 - x_start);
+        const EffectTimer timer(estimator_.PixelTimerMask());
         for (int i = 0; i < count; ++i) {
           const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
           rays[i] =
@@ -126,7 +128,9 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   result.threads = threads;
   std::mutex totals_mutex;
+  tbb::enumerable_thread_specific<EffectTicks> effect_ticks;
 
+  const TickClock tick_clock;
   const auto start = std::chrono::steady_clock::now();
   {
     ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
@@ -137,7 +141,9 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
         for (size_t i = range.begin(); i != range.end(); ++i) {
           const Tile& tile = tiles[i];
           size_t pixels_done = 0;
+          SetThreadEffectTicks(&effect_ticks.local());
           const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
+          SetThreadEffectTicks(nullptr);
           progress.Add(pixels_done, counts.rays.total());
           // Integer sums: the order tiles finish in cannot change the totals.
           std::lock_guard lock(totals_mutex);
@@ -148,6 +154,8 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     });
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(
+      [](EffectTicks sum, const EffectTicks& thread) { return sum += thread; }));
   result.cancelled = result.pixels_done < static_cast<size_t>(width) * height;
   return result;
 }

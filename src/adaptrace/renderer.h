@@ -3,6 +3,7 @@
 // pixel's random numbers come from (seed, pixel), so the image is the same bit for bit
 // for any thread count and tile order.
 
+#include <adaptrace/effect_timer.h>
 #include <adaptrace/film.h>
 #include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
@@ -30,6 +31,8 @@ struct RenderResult {
   int threads = 0;      // threads actually used
   bool cancelled = false;
   size_t pixels_done = 0;  // pixels actually rendered (all of them unless cancelled)
+  // Thread time inside each effect's estimator (effect_timer.h), summed over threads.
+  EffectSeconds effect_seconds;
   const RayCounts& rays() const { return counts.rays; }
 };
 
