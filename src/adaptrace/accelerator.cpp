@@ -1,6 +1,8 @@
 #include <adaptrace/accelerator.h>
 #include <embree3/rtcore.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +17,9 @@ struct GeometryRecord {
   GeometryKind kind = GeometryKind::kSpheres;
   std::vector<int> sphere_index;   // kSpheres: primID -> SceneDescription::spheres index
   std::vector<Vec3> quad_normal;   // kQuads: primID -> unit normal
+  std::vector<Vec3> quad_corner;   // kQuads: primID -> corner (of a static quad)
+  std::vector<Vec3> quad_extent;   // kQuads: primID -> |edge_u| + |edge_v| per axis
+  bool moving = false;             // two time steps: hits are not put back on the surface
   std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
   std::vector<int> quad_light;     // kQuads: primID -> light index or -1
   int mesh_index = -1;             // kMesh
@@ -26,6 +31,31 @@ void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
 }
 
 thread_local Accelerator::RayLog* t_ray_log = nullptr;
+
+// origin + t * direction carries rounding errors of the size of |origin| and t, whatever
+// the surface's own size (a camera 1e4 away gives a unit sphere's points errors of 1e-3).
+// Static surfaces put the point back on themselves in double precision, so only the
+// point's own rounding remains; see SurfaceHit::scale.
+Vec3 OntoPlane(const Vec3& p, const Vec3& on_plane, const Vec3& unit_normal) {
+  const double distance = (double(p.x) - on_plane.x) * unit_normal.x +
+                          (double(p.y) - on_plane.y) * unit_normal.y +
+                          (double(p.z) - on_plane.z) * unit_normal.z;
+  return Vec3(static_cast<float>(p.x - distance * unit_normal.x),
+              static_cast<float>(p.y - distance * unit_normal.y),
+              static_cast<float>(p.z - distance * unit_normal.z));
+}
+
+Vec3 OntoSphere(const Vec3& p, const Vec3& centre, float radius) {
+  const double dx = double(p.x) - centre.x, dy = double(p.y) - centre.y,
+               dz = double(p.z) - centre.z;
+  const double length = std::sqrt(dx * dx + dy * dy + dz * dz);
+  if (!(length > 0)) return p;
+  const double s = radius / length;
+  return Vec3(static_cast<float>(centre.x + dx * s), static_cast<float>(centre.y + dy * s),
+              static_cast<float>(centre.z + dz * s));
+}
+
+Vec3 AbsVec(const Vec3& v) { return Vec3(std::abs(v.x), std::abs(v.y), std::abs(v.z)); }
 
 void FillRay(const Ray& r, RTCRay* out) {
   out->org_x = r.origin.x, out->org_y = r.origin.y, out->org_z = r.origin.z;
@@ -78,6 +108,7 @@ struct Accelerator::Impl {
   void AddSpheres(bool moving) {
     GeometryRecord record;
     record.kind = GeometryKind::kSpheres;
+    record.moving = moving;
     for (size_t i = 0; i < scene.spheres.size(); ++i)
       if (Moves(scene.spheres[i].velocity) == moving)
         record.sphere_index.push_back(static_cast<int>(i));
@@ -137,9 +168,12 @@ struct Accelerator::Impl {
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), quads.size()));
     GeometryRecord record;
     record.kind = GeometryKind::kQuads;
+    record.moving = moving;
     for (size_t k = 0; k < quads.size(); ++k) {
       for (unsigned c = 0; c < 4; ++c) index[4 * k + c] = static_cast<unsigned>(4 * k + c);
       record.quad_normal.push_back(Normalize(Cross(quads[k].edge_u, quads[k].edge_v)));
+      record.quad_corner.push_back(quads[k].corner);
+      record.quad_extent.push_back(AbsVec(quads[k].edge_u) + AbsVec(quads[k].edge_v));
       record.quad_material.push_back(quads[k].material);
       record.quad_light.push_back(quads[k].light);
     }
@@ -170,6 +204,7 @@ struct Accelerator::Impl {
     GeometryRecord record;
     record.kind = GeometryKind::kMesh;
     record.mesh_index = mesh_index;
+    record.moving = moving;
     Attach(geometry, std::move(record));
   }
 
@@ -186,6 +221,8 @@ struct Accelerator::Impl {
         hit->geometric_normal = Normalize(embree_ng);
         hit->shading_normal = hit->geometric_normal;
         hit->material = s.material;
+        if (!record.moving) hit->point = OntoSphere(hit->point, s.center, s.radius);
+        hit->scale = s.radius;
         break;
       }
       case GeometryKind::kQuads:
@@ -193,6 +230,9 @@ struct Accelerator::Impl {
         hit->shading_normal = hit->geometric_normal;
         hit->material = record.quad_material[prim_id];
         hit->light = record.quad_light[prim_id];
+        if (!record.moving)
+          hit->point = OntoPlane(hit->point, record.quad_corner[prim_id], hit->geometric_normal);
+        hit->scale = MaxComponent(record.quad_extent[prim_id]);
         break;
       case GeometryKind::kMesh: {
         const TriangleMesh& mesh = scene.meshes[record.mesh_index];
@@ -200,6 +240,10 @@ struct Accelerator::Impl {
         const Vec3 n = Cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
                              mesh.positions[tri[2]] - mesh.positions[tri[0]]);
         hit->geometric_normal = Normalize(n);
+        if (!record.moving)
+          hit->point = OntoPlane(hit->point, mesh.positions[tri[0]], hit->geometric_normal);
+        hit->scale = MaxComponent(Max(AbsVec(mesh.positions[tri[1]] - mesh.positions[tri[0]]),
+                                      AbsVec(mesh.positions[tri[2]] - mesh.positions[tri[0]])));
         hit->shading_normal = hit->geometric_normal;
         if (!mesh.normals.empty()) {
           const Vec3 interpolated = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u +
@@ -211,6 +255,11 @@ struct Accelerator::Impl {
         break;
       }
     }
+    // Moving surfaces keep origin + t * direction and its errors.
+    if (record.moving)
+      hit->scale =
+          std::max(hit->scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
+    hit->scale = std::max(hit->scale, MaxAbsComponent(hit->point));
   }
 };
 

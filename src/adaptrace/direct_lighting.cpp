@@ -19,7 +19,10 @@ bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& tar
   Ray shadow;
   shadow.origin = origin;
   shadow.direction = target - origin;
-  shadow.tmax = kShadowRayEnd;
+  // Short of the target by a part of the way, and far from the origin by at least the float
+  // spacing there, so the ray does not hit the light it aims at.
+  const float gap = kRayOffsetPerScale * MaxAbsComponent(target) / Length(shadow.direction);
+  shadow.tmax = std::min(kShadowRayEnd, 1.0f - gap);
   shadow.time = time;
   ++counts.rays.shadow;
   return !accelerator.Occluded(shadow);

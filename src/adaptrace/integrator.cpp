@@ -6,14 +6,16 @@
 #include <adaptrace/sample_streams.h>
 #include <adaptrace/sampling.h>
 
+#include <algorithm>
 #include <cassert>
 
 namespace adaptrace {
 
-Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& direction) {
-  const float scale = 1e-4f * (1.0f + MaxAbsComponent(point));
-  const Vec3 offset = face_normal * scale;
-  return Dot(direction, face_normal) >= 0 ? point + offset : point - offset;
+Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3& direction) {
+  const float distance =
+      kRayOffsetPerScale * std::max(hit.scale, MaxAbsComponent(hit.point)) + 1e-30f;
+  const Vec3 offset = face_normal * distance;
+  return Dot(direction, face_normal) >= 0 ? hit.point + offset : hit.point - offset;
 }
 
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
@@ -53,7 +55,7 @@ Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathSt
   if (Dot(n, face_normal) < 0) n = -n;
 
   const Material& m = scene_.material(hit->material);
-  const ShadingPoint sp{hit->point, n,  OffsetRayOrigin(hit->point, face_normal, face_normal),
+  const ShadingPoint sp{hit->point, n,  OffsetRayOrigin(*hit, face_normal, face_normal),
                         wo,         &m, ray.time};
   Rgb radiance = m.emission + m.diffuse * scene.ambient;
   radiance += direct_.Estimate(sp, random, counts);
@@ -78,7 +80,7 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
   reflected.direction = Normalize(Reflect(-sp.wo, sp.normal));
   if (Dot(reflected.direction, face_normal) <= 0)
     reflected.direction = Reflect(-sp.wo, face_normal);
-  reflected.origin = OffsetRayOrigin(sp.point, face_normal, reflected.direction);
+  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
   reflected.time = ray.time;
   ++counts.rays.reflection;
   if (m.roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
@@ -102,7 +104,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     // energy (the white furnace integrates to kr) without rejecting samples.
     const float below = Dot(reflected.direction, face_normal);
     if (below < 0) reflected.direction = reflected.direction - face_normal * (2 * below);
-    reflected.origin = OffsetRayOrigin(sp.point, face_normal, reflected.direction);
+    reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
     reflected.time = ray.time;
     ++counts.rays.reflection;
     return Li(reflected, next, random.Child(streams::kGlossyPath + k), counts);
@@ -150,7 +152,7 @@ Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingP
 
   Ray reflected;
   reflected.direction = Reflect(d, facing);
-  reflected.origin = OffsetRayOrigin(hit.point, facing, reflected.direction);
+  reflected.origin = OffsetRayOrigin(hit, facing, reflected.direction);
   reflected.time = ray.time;
   ++counts.rays.reflection;
   radiance += Rgb(fresnel) * Li(reflected, next, random.Child(streams::kReflectionBranch), counts);
@@ -158,7 +160,7 @@ Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingP
   if (const auto refracted = Refract(d, facing, eta); refracted && fresnel < 1) {
     Ray transmitted;
     transmitted.direction = *refracted;
-    transmitted.origin = OffsetRayOrigin(hit.point, facing, transmitted.direction);
+    transmitted.origin = OffsetRayOrigin(hit, facing, transmitted.direction);
     transmitted.time = ray.time;
     ++counts.rays.refraction;
     radiance += m.transmissive * (1 - fresnel) *

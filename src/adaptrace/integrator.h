@@ -53,8 +53,10 @@ class Integrator {
 };
 
 // Where a ray leaving a surface should start so it does not hit the surface it leaves:
-// pushed off along the face normal, to the side the ray goes, by an amount that grows with
-// the coordinates (float spacing grows with them).
-Vec3 OffsetRayOrigin(const Vec3& point, const Vec3& face_normal, const Vec3& direction);
+// pushed off along the face normal, to the side the ray goes, by kRayOffsetPerScale times
+// the hit's scale (its coordinates, the sphere's radius, the triangle's size): enough to
+// clear the rounding of the point and of Embree's test of the leaving ray, and small enough
+// to keep contact shadows far from the origin (tests/acne_test.cpp).
+Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3& direction);
 
 }  // namespace adaptrace

@@ -22,6 +22,15 @@ struct SurfaceHit {
   Vec3 shading_normal;    // unit, interpolated for meshes with normals, else = geometric
   int material = 0;
   int light = -1;  // index of the quad light this surface is, or -1
+  // Size of the numbers `point` and a ray leaving it are computed from (the point's
+  // coordinates, the sphere's radius, the triangle's extent): float rounding errors are
+  // relative to it, so OffsetRayOrigin pushes leaving rays off by a small multiple of it.
+  float scale = 0;
 };
+
+// Rays leaving a surface start this many times the hit's scale off it (about 16 float
+// spacings), and shadow rays stop at least this many times their target's coordinates short
+// of it: more than the rounding, less than any feature a float scene can hold at that scale.
+inline constexpr float kRayOffsetPerScale = 2e-6f;
 
 }  // namespace adaptrace
