@@ -7,11 +7,14 @@
 //                                 [--markdown]
 //
 // Per effect:
-//   render     Render() end to end, wall time (the fastest of --repeats), rays by kind from
-//              the film, rays/s.
+//   render     Render() end to end: wall time and, with one thread, the thread's CPU time
+//              (each the fastest of --repeats), rays by kind from the film, rays/s. Rates and
+//              shares use CPU time with one thread (other processes on a shared machine
+//              barely move it) and wall time with more.
 //   raw Embree the same rays, recorded during one extra one-thread render with
 //              Accelerator::SetThreadRayLog and replayed with no shading (camera packets as
 //              8-wide packets, the rest one ray at a time), on --threads threads.
+//              Renders and replays alternate, so both see the same load.
 //   Embree %   replay time / render time: the share of the render spent in Embree (ray
 //              setup included, hit decoding not). It is also the renderer's rays/s as a
 //              share of raw Embree rays/s for the same rays (the issue asks >= 80%); shading
@@ -37,6 +40,7 @@
 #include <tbb/task_arena.h>
 
 #include <CLI/CLI.hpp>
+#include <ctime>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -70,31 +74,46 @@ double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The fastest of `repeats` runs of `run` (the machine is shared: the minimum is the least
-// disturbed run).
-double FastestSeconds(int repeats, const std::function<void()>& run) {
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < std::max(1, repeats); ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    run();
-    best = std::min(best, Seconds(start));
-  }
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Wall time and the calling thread's CPU time of a run; each the fastest of the runs kept
+// (the machine is shared: the minimum is the least disturbed run). With one thread the
+// calling thread does all the work (a one-thread arena runs on it), so its CPU time hardly
+// moves when other processes compete for the cores, while wall time does.
+struct Timing {
+  double wall = std::numeric_limits<double>::infinity();
+  double cpu = std::numeric_limits<double>::infinity();
+  void Keep(const Timing& t) { wall = std::min(wall, t.wall), cpu = std::min(cpu, t.cpu); }
+  // The clock the ratios use: CPU time with one thread, wall time with more.
+  double Seconds(int threads) const { return threads == 1 ? cpu : wall; }
+};
+
+Timing Time(const std::function<void()>& run) {
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuSeconds();
+  run();
+  return {Seconds(start), ThreadCpuSeconds() - cpu_start};
+}
+
+Timing Fastest(int repeats, const std::function<void()>& run) {
+  Timing best;
+  for (int i = 0; i < std::max(1, repeats); ++i) best.Keep(Time(run));
   return best;
 }
 
-// Replays `log` on `threads` threads (split in 1000ths, as the Google Benchmark does).
-double ReplaySeconds(const Accelerator& accelerator, const Accelerator::RayLog& log,
-                     int threads, int repeats) {
-  tbb::task_arena arena(threads);
+// Replays `log` once on `threads` threads (split in 1000ths, as the Google Benchmark does).
+void Replay(const Accelerator& accelerator, const Accelerator::RayLog& log,
+            tbb::task_arena& arena) {
   std::atomic<size_t> hits{0};
-  const double seconds = FastestSeconds(repeats, [&] {
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
-        hits += accelerator.Replay(log, r.begin(), r.end());
-      });
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+      hits += accelerator.Replay(log, r.begin(), r.end());
     });
   });
-  return seconds;
 }
 
 struct Box {
@@ -169,10 +188,10 @@ IncoherentRates MeasureIncoherent(const Scene& scene, int count, int threads, in
   IncoherentRates rates;
   size_t hits = 0;
   rates.closest_mrays_per_s =
-      count / FastestSeconds(repeats, [&] { trace(closest, false, &hits); }) / 1e6;
+      count / Fastest(repeats, [&] { trace(closest, false, &hits); }).Seconds(threads) / 1e6;
   rates.closest_hit_share = static_cast<double>(hits) / count;
   rates.occlusion_mrays_per_s =
-      count / FastestSeconds(repeats, [&] { trace(segments, true, &hits); }) / 1e6;
+      count / Fastest(repeats, [&] { trace(segments, true, &hits); }).Seconds(threads) / 1e6;
   rates.occluded_share = static_cast<double>(hits) / count;
   return rates;
 }
@@ -181,7 +200,8 @@ struct EffectResult {
   const EffectBench* bench = nullptr;
   int width = 0, height = 0;
   RayCounts rays;
-  double render_seconds = 0, replay_seconds = 0;
+  int threads = 1;
+  Timing render, replay;
   size_t logged_rays = 0;
   // Raw Embree Mrays/s of the replayed rays by kind.
   double packet_mrays_per_s = 0, closest_mrays_per_s = 0, occlusion_mrays_per_s = 0;
@@ -192,9 +212,9 @@ struct EffectResult {
   std::string reference_note;
 
   double pixels() const { return static_cast<double>(width) * height; }
-  double render_mrays_per_s() const { return rays.total() / render_seconds / 1e6; }
-  double raw_mrays_per_s() const { return logged_rays / replay_seconds / 1e6; }
-  double embree_share() const { return replay_seconds / render_seconds; }
+  double render_mrays_per_s() const { return rays.total() / render.Seconds(threads) / 1e6; }
+  double raw_mrays_per_s() const { return logged_rays / replay.Seconds(threads) / 1e6; }
+  double embree_share() const { return replay.Seconds(threads) / render.Seconds(threads); }
 };
 
 struct Options {
@@ -220,10 +240,15 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
   EffectResult result;
   result.bench = &bench;
   result.width = o.width, result.height = o.height;
+  result.threads = o.threads;
+  const Accelerator& accelerator = scene.accelerator();
   std::optional<RenderResult> last;
-  result.render_seconds = FastestSeconds(o.repeats, [&] { last = Render(scene, options); });
-  result.rays = last->rays();
-  if (o.render_only) return result;
+  const auto render = [&] { last = Render(scene, options); };
+  if (o.render_only) {
+    result.render = Fastest(o.repeats, render);
+    result.rays = last->rays();
+    return result;
+  }
 
   // Every ray of one render, on one thread: the ray log is per thread, and a one-thread
   // arena runs the render on the calling thread.
@@ -236,26 +261,29 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     Accelerator::SetThreadRayLog(nullptr);
   }
   result.logged_rays = log.size();
-  result.replay_seconds = ReplaySeconds(scene.accelerator(), log, o.threads, o.repeats);
+  // Renders and replays alternate, so both see the same machine load.
+  tbb::task_arena arena(o.threads);
+  for (int i = 0; i < o.repeats; ++i) {
+    result.render.Keep(Time(render));
+    result.replay.Keep(Time([&] { Replay(accelerator, log, arena); }));
+  }
+  result.rays = last->rays();
   {  // The same rays by kind: camera packets, single closest hits, occlusion.
     Accelerator::RayLog part;
+    const auto replay_part = [&](size_t* rays) {
+      *rays = part.size();
+      const double seconds =
+          Fastest(o.repeats, [&] { Replay(accelerator, part, arena); }).Seconds(o.threads);
+      return *rays ? *rays / seconds / 1e6 : 0.0;
+    };
     part.packets = std::move(log.packets);
-    result.packet_rays = part.size();
-    const double packets = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
-    part.packets.clear();
-    part.packets.shrink_to_fit();
+    result.packet_mrays_per_s = replay_part(&result.packet_rays);
+    part.packets = {};
     part.closest = std::move(log.closest);
-    result.closest_rays = part.size();
-    const double closest = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
-    part.closest.clear();
-    part.closest.shrink_to_fit();
+    result.closest_mrays_per_s = replay_part(&result.closest_rays);
+    part.closest = {};
     part.occlusion = std::move(log.occlusion);
-    result.occlusion_rays = part.size();
-    const double occlusion = ReplaySeconds(scene.accelerator(), part, o.threads, o.repeats);
-    const auto rate = [](size_t n, double s) { return n ? n / s / 1e6 : 0.0; };
-    result.packet_mrays_per_s = rate(result.packet_rays, packets);
-    result.closest_mrays_per_s = rate(result.closest_rays, closest);
-    result.occlusion_mrays_per_s = rate(result.occlusion_rays, occlusion);
+    result.occlusion_mrays_per_s = replay_part(&result.occlusion_rays);
   }
   result.incoherent = MeasureIncoherent(scene, o.incoherent_rays, o.threads, o.repeats);
 
@@ -312,17 +340,21 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
     return r.has_error ? fmt::format("{:.2e}", value) : std::string("-");
   };
 
-  fmt::print("\nRender vs raw Embree, uniform {} rays, {}x{}, {} thread(s), fastest of {}\n\n",
-             o.rays, o.width, o.height, o.threads, o.repeats);
+  fmt::print(
+      "\nRender vs raw Embree, uniform {} rays, {}x{}, {} thread(s), fastest of {}; "
+      "rays/s and shares from {}\n\n",
+      o.rays, o.width, o.height, o.threads, o.repeats,
+      o.threads == 1 ? "thread CPU time" : "wall time");
   const std::vector<std::string> header = {
-      "effect", "scene", "time s", "rays/px", "camera", "shadow", "refl+refr", "Mrays/s",
+      "effect", "scene", "wall s", "cpu s", "rays/px", "camera", "shadow", "refl+refr", "Mrays/s",
       "raw Mrays/s", "Embree %", "shading %", "relMSE", "RMSE"};
   row(header);
   rule(header.size());
   for (const EffectResult& r : results) {
     const bool replayed = r.logged_rays > 0;
     row({std::string(EffectName(r.bench->effect)), r.bench->scene,
-         fmt::format("{:.3f}", r.render_seconds), fmt::format("{:.1f}", r.rays.total() / r.pixels()),
+         fmt::format("{:.3f}", r.render.wall), r.threads == 1 ? fmt::format("{:.3f}", r.render.cpu) : "-",
+         fmt::format("{:.1f}", r.rays.total() / r.pixels()),
          fmt::format("{}", r.rays.camera), fmt::format("{}", r.rays.shadow),
          fmt::format("{}", r.rays.reflection + r.rays.refraction),
          fmt::format("{:.2f}", r.render_mrays_per_s()),
