@@ -9,11 +9,6 @@ namespace adaptrace {
 
 namespace {
 
-int AddMaterial(SceneDescription& scene, Material m) {
-  scene.materials.push_back(std::move(m));
-  return static_cast<int>(scene.materials.size()) - 1;
-}
-
 // The paper's kind of scene: a floor and a back wall, a mirror sphere, a diffuse and a
 // shiny sphere and a box-ish quad, lit by one square area light from above.
 SceneDescription DefaultScene() {
@@ -27,16 +22,15 @@ SceneDescription DefaultScene() {
   scene.ambient = {0.03f, 0.03f, 0.03f};
   scene.max_depth = 5;
 
-  const int floor = AddMaterial(scene, {.name = "floor", .diffuse = {0.7f, 0.7f, 0.65f}});
-  const int wall = AddMaterial(scene, {.name = "wall", .diffuse = {0.55f, 0.6f, 0.7f}});
-  const int red = AddMaterial(scene, {.name = "red",
-                                      .diffuse = {0.75f, 0.15f, 0.12f},
-                                      .specular = {0.3f, 0.3f, 0.3f},
-                                      .shininess = 60});
-  const int mirror = AddMaterial(
-      scene,
+  const int floor = scene.AddMaterial({.name = "floor", .diffuse = {0.7f, 0.7f, 0.65f}});
+  const int wall = scene.AddMaterial({.name = "wall", .diffuse = {0.55f, 0.6f, 0.7f}});
+  const int red = scene.AddMaterial({.name = "red",
+                                     .diffuse = {0.75f, 0.15f, 0.12f},
+                                     .specular = {0.3f, 0.3f, 0.3f},
+                                     .shininess = 60});
+  const int mirror = scene.AddMaterial(
       {.name = "mirror", .diffuse = {0.05f, 0.05f, 0.05f}, .reflective = {0.85f, 0.85f, 0.85f}});
-  const int green = AddMaterial(scene, {.name = "green", .diffuse = {0.2f, 0.6f, 0.25f}});
+  const int green = scene.AddMaterial({.name = "green", .diffuse = {0.2f, 0.6f, 0.25f}});
 
   scene.quads.push_back({{-6, 0, -4}, {0, 0, 10}, {12, 0, 0}, floor});  // floor faces +y
   scene.quads.push_back({{-6, 0, -4}, {12, 0, 0}, {0, 6, 0}, wall});    // back wall faces +z

@@ -4,11 +4,6 @@ namespace adaptrace {
 
 namespace {
 
-int AddMaterial(SceneDescription& scene, Material m) {
-  scene.materials.push_back(std::move(m));
-  return static_cast<int>(scene.materials.size()) - 1;
-}
-
 // The stage every figure shares: a camera looking down at a floor and a back wall,
 // 320 x 240 so a full comparison stays quick, and one quad light facing down.
 SceneDescription Stage(const char* name, float light_size, Rgb light_radiance) {
@@ -21,8 +16,8 @@ SceneDescription Stage(const char* name, float light_size, Rgb light_radiance) {
   scene.background = {0.0f, 0.0f, 0.0f};
   scene.ambient = {0.02f, 0.02f, 0.02f};
   scene.max_depth = 4;
-  const int floor = AddMaterial(scene, {.name = "floor", .diffuse = {0.75f, 0.75f, 0.7f}});
-  const int wall = AddMaterial(scene, {.name = "wall", .diffuse = {0.5f, 0.55f, 0.65f}});
+  const int floor = scene.AddMaterial({.name = "floor", .diffuse = {0.75f, 0.75f, 0.7f}});
+  const int wall = scene.AddMaterial({.name = "wall", .diffuse = {0.5f, 0.55f, 0.65f}});
   scene.quads.push_back({{-7, 0, -4}, {0, 0, 11}, {14, 0, 0}, floor});
   scene.quads.push_back({{-7, 0, -4}, {14, 0, 0}, {0, 7, 0}, wall});
   const float half = 0.5f * light_size;
@@ -34,12 +29,12 @@ SceneDescription Stage(const char* name, float light_size, Rgb light_radiance) {
 // Objects with sharp silhouettes and contrasting colours: plenty of edges to antialias and
 // shadows with penumbrae.
 void AddPaperObjects(SceneDescription& scene) {
-  const int red = AddMaterial(scene, {.name = "red",
-                                      .diffuse = {0.8f, 0.12f, 0.1f},
-                                      .specular = {0.25f, 0.25f, 0.25f},
-                                      .shininess = 40});
-  const int blue = AddMaterial(scene, {.name = "blue", .diffuse = {0.12f, 0.2f, 0.8f}});
-  const int yellow = AddMaterial(scene, {.name = "yellow", .diffuse = {0.85f, 0.75f, 0.15f}});
+  const int red = scene.AddMaterial({.name = "red",
+                                     .diffuse = {0.8f, 0.12f, 0.1f},
+                                     .specular = {0.25f, 0.25f, 0.25f},
+                                     .shininess = 40});
+  const int blue = scene.AddMaterial({.name = "blue", .diffuse = {0.12f, 0.2f, 0.8f}});
+  const int yellow = scene.AddMaterial({.name = "yellow", .diffuse = {0.85f, 0.75f, 0.15f}});
   scene.spheres.push_back({{-1.7f, 0.8f, 0.6f}, 0.8f, red});
   scene.spheres.push_back({{1.6f, 0.55f, 1.2f}, 0.55f, blue});
   // A thin upright card and a small box top: straight edges, long thin shadows.
@@ -86,14 +81,14 @@ SceneDescription Figure2() {
 SceneDescription Figure7() {
   SceneDescription scene = Stage("fig7", 1.2f, {16, 16, 15});
   AddPaperObjects(scene);
-  const int metal = AddMaterial(scene, {.name = "brushed metal",
-                                        .diffuse = {0.03f, 0.03f, 0.03f},
-                                        .reflective = {0.8f, 0.8f, 0.8f},
-                                        .roughness = 0.15f});
-  const int lacquer = AddMaterial(scene, {.name = "glossy floor",
-                                          .diffuse = {0.15f, 0.15f, 0.15f},
-                                          .reflective = {0.5f, 0.5f, 0.5f},
-                                          .roughness = 0.08f});
+  const int metal = scene.AddMaterial({.name = "brushed metal",
+                                       .diffuse = {0.03f, 0.03f, 0.03f},
+                                       .reflective = {0.8f, 0.8f, 0.8f},
+                                       .roughness = 0.15f});
+  const int lacquer = scene.AddMaterial({.name = "glossy floor",
+                                         .diffuse = {0.15f, 0.15f, 0.15f},
+                                         .reflective = {0.5f, 0.5f, 0.5f},
+                                         .roughness = 0.08f});
   scene.spheres.push_back({{0.0f, 0.9f, 0.3f}, 0.9f, metal});
   scene.quads.push_back({{-3.5f, 0.002f, 2.8f}, {7, 0, 0}, {0, 0, -2.2f}, lacquer});
   scene.render.glossy = {Method::kAdaptive, 256, 0.05f};
@@ -104,9 +99,9 @@ SceneDescription Figure7() {
 // ("I made sure the objects are large enough").
 SceneDescription Figure8() {
   SceneDescription scene = Stage("fig8", 1.2f, {16, 16, 15});
-  const int red = AddMaterial(scene, {.name = "red", .diffuse = {0.8f, 0.12f, 0.1f}});
-  const int green = AddMaterial(scene, {.name = "green", .diffuse = {0.15f, 0.7f, 0.2f}});
-  const int blue = AddMaterial(scene, {.name = "blue", .diffuse = {0.12f, 0.2f, 0.8f}});
+  const int red = scene.AddMaterial({.name = "red", .diffuse = {0.8f, 0.12f, 0.1f}});
+  const int green = scene.AddMaterial({.name = "green", .diffuse = {0.15f, 0.7f, 0.2f}});
+  const int blue = scene.AddMaterial({.name = "blue", .diffuse = {0.12f, 0.2f, 0.8f}});
   scene.spheres.push_back({{-2.2f, 0.7f, 0.8f}, 0.7f, red, {1.2f, 0, 0}});
   scene.spheres.push_back({{0.3f, 0.6f, 1.0f}, 0.6f, green, {0, 0.8f, 0}});
   scene.spheres.push_back({{1.8f, 0.5f, 0.0f}, 0.5f, blue});  // static, for contrast

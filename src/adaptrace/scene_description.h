@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace adaptrace {
@@ -94,8 +95,8 @@ struct SceneDescription {
   CameraDescription camera;
   ImageSettings image;
   Rgb background{0.0f};
-  Rgb ambient{0.0f};  // constant ambient light, added as kd * ambient
-  int max_depth = 5;  // reflection recursion depth (camera ray = depth 0)
+  Rgb ambient{0.0f};      // constant ambient light, added as kd * ambient
+  int max_depth = 5;      // reflection recursion depth (camera ray = depth 0)
   RenderSettings render;  // how each distributed effect is sampled; CLI flags override it
 
   std::vector<Material> materials;
@@ -106,6 +107,12 @@ struct SceneDescription {
   std::vector<QuadLight> quad_lights;
 
   size_t TriangleCount() const;
+
+  // Appends a material; returns its index, for the shapes that use it.
+  int AddMaterial(Material m) {
+    materials.push_back(std::move(m));
+    return static_cast<int>(materials.size()) - 1;
+  }
 };
 
 }  // namespace adaptrace
