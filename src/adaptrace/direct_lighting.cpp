@@ -60,11 +60,11 @@ Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) con
 
 Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
                                       PixelCounts& counts) const {
+  const bool timed = shadows_.method != Method::kOff;
+  const EffectTimer timer(timed ? EffectTimer::Bit(Effect::kShadows) : 0);
   const int shadow_rays_before = static_cast<int>(counts.rays.shadow);
   LightEstimate estimate;
   switch (shadows_.method) {
-  const bool timed = shadows_.method != Method::kOff;
-  const EffectTimer timer(timed ? EffectTimer::Bit(Effect::kShadows) : 0);
     case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
       estimate.sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
       break;
