@@ -111,9 +111,9 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   };
   if (state.glossy_branched) return m.reflective * trace(0);  // deeper: one ray, no branching
 
+  const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   const EffectSettings& glossy = settings_.glossy;
   Rgb sum(0.0f);
-  const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   int drawn = 0;
   const auto draw = [&](int begin, int end) {
     for (int k = begin; k < end; ++k) sum += trace(k);
