@@ -814,7 +814,10 @@ std::string ResultsTable(const CompareReport& report) {
     html += run.max_rays > 0
                 ? Td("max_rays", fmt::format("{}", run.max_rays), fmt::format("{}", run.max_rays))
                 : Td("max_rays", "\u2014", "");
-    html += Td("time_s", fmt::format("{:.3f}", r.seconds), Exact(r.seconds));
+    // Sub-10 ms runs keep two significant digits instead of reading 0.000.
+    const std::string time =
+        r.seconds >= 0.01 ? fmt::format("{:.3f}", r.seconds) : fmt::format("{:.2g}", r.seconds);
+    html += Td("time_s", time, Exact(r.seconds));
     html += speedup ? Td("speedup", fmt::format("{:.2f}\u00d7", *speedup), Exact(*speedup))
                     : Td("speedup", "\u2014", "");
     html += Td("rays", Grouped(r.counts.rays.total()), fmt::format("{}", r.counts.rays.total()));

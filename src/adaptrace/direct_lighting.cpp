@@ -14,14 +14,16 @@ DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows
 }
 
 namespace {
+// `inverse_distance` is 1 / |target - origin|, when the caller has it (or close to it).
 bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& target, float time,
-             PixelCounts& counts) {
+             PixelCounts& counts, float inverse_distance = 0) {
   Ray shadow;
   shadow.origin = origin;
   shadow.direction = target - origin;
+  if (inverse_distance <= 0) inverse_distance = 1.0f / Length(shadow.direction);
   // Short of the target by a part of the way, and far from the origin by at least the float
   // spacing there, so the ray does not hit the light it aims at.
-  const float gap = kRayOffsetPerScale * MaxAbsComponent(target) / Length(shadow.direction);
+  const float gap = kRayOffsetPerScale * MaxAbsComponent(target) * inverse_distance;
   shadow.tmax = std::min(kShadowRayEnd, 1.0f - gap);
   shadow.time = time;
   ++counts.rays.shadow;
@@ -185,20 +187,21 @@ LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoi
                                                      PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
   const Vec3 to_light = target - sp.point;
-  const float distance2 = Dot(to_light, to_light);
-  const Vec3 wi = to_light / std::sqrt(distance2);
-  const float cos_theta = std::max(0.0f, Dot(sp.normal, wi));
-  const float cos_light = std::max(0.0f, -Dot(light_normals_[index], wi));
+  // One square root and one division per sample: this runs for every shadow ray.
+  const float inverse_distance = 1.0f / std::sqrt(Dot(to_light, to_light));
+  const float cos_theta = std::max(0.0f, Dot(sp.normal, to_light)) * inverse_distance;
+  const float cos_light = std::max(0.0f, -Dot(light_normals_[index], to_light)) * inverse_distance;
   LightSampleSums sums;
   sums.count = 1;
-  sums.total_weight = cos_theta * cos_light / distance2;
-  const bool visible =
-      assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time, counts);
+  sums.total_weight = cos_theta * cos_light * (inverse_distance * inverse_distance);
+  const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time,
+                                                 counts, inverse_distance);
   if (!visible || sums.total_weight <= 0) return sums;
   sums.visible_weight = sums.total_weight;
   if (HasSpecularLobe(*sp.material))
     sums.specular =
-        BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, wi) * light.radiance * sums.total_weight;
+        BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, to_light * inverse_distance) *
+        light.radiance * sums.total_weight;
   return sums;
 }
 
