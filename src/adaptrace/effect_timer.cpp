@@ -2,34 +2,30 @@
 
 namespace adaptrace {
 
-namespace {
-thread_local EffectTicks* t_sink = nullptr;
-thread_local EffectTimer* t_innermost = nullptr;
-}  // namespace
+thread_local EffectTicks* EffectTimer::sink_ = nullptr;
+thread_local EffectTimer* EffectTimer::innermost_ = nullptr;
 
 void SetThreadEffectTicks(EffectTicks* sink) {
-  t_sink = sink;
-  t_innermost = nullptr;
+  EffectTimer::sink_ = sink;
+  EffectTimer::innermost_ = nullptr;
 }
 
-EffectTimer::EffectTimer(uint32_t mask) : mask_(t_sink ? mask : 0) {
-  if (!mask_) return;
-  parent_ = t_innermost;
-  t_innermost = this;
+void EffectTimer::Start() {
+  parent_ = innermost_;
+  innermost_ = this;
   start_ = ReadTicks();
 }
 
-EffectTimer::~EffectTimer() {
-  if (!mask_) return;
+void EffectTimer::Stop() {
   const uint64_t elapsed = ReadTicks() - start_;
   const uint64_t self = elapsed > nested_ ? elapsed - nested_ : 0;
   for (int i = 0; i < kEffectCount; ++i) {
     if (!(mask_ & (1u << i))) continue;
-    t_sink->total[i] += elapsed;
-    t_sink->self[i] += self;
+    sink_->total[i] += elapsed;
+    sink_->self[i] += self;
   }
   if (parent_) parent_->nested_ += elapsed;
-  t_innermost = parent_;
+  innermost_ = parent_;
 }
 
 TickClock::TickClock() : start_time_(std::chrono::steady_clock::now()), start_ticks_(ReadTicks()) {}

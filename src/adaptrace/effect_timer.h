@@ -57,12 +57,25 @@ class EffectTimer {
  public:
   static constexpr uint32_t Bit(Effect e) { return 1u << static_cast<int>(e); }
 
-  explicit EffectTimer(uint32_t mask);
-  ~EffectTimer();
+  // Inline: a timer runs once per shading point, so the untimed path must be a load and a
+  // branch, not a call.
+  explicit EffectTimer(uint32_t mask) : mask_(sink_ ? mask : 0) {
+    if (mask_) Start();
+  }
+  ~EffectTimer() {
+    if (mask_) Stop();
+  }
   EffectTimer(const EffectTimer&) = delete;
   EffectTimer& operator=(const EffectTimer&) = delete;
 
  private:
+  friend void SetThreadEffectTicks(EffectTicks* sink);
+  void Start();
+  void Stop();
+
+  static thread_local EffectTicks* sink_;
+  static thread_local EffectTimer* innermost_;
+
   uint32_t mask_;
   uint64_t start_ = 0;
   uint64_t nested_ = 0;  // ticks of the timers that ran inside this one
