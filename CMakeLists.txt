@@ -10,6 +10,8 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ADAPTRACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# ThreadSanitizer for the threaded tests (tools/test.sh --tsan); cannot be combined with ASan.
+option(ADAPTRACE_TSAN "Build with ThreadSanitizer" OFF)
 option(ADAPTRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAPTRACE_BUILD_BENCH "Build the benchmarks" ON)
 # libFuzzer targets (fuzz/, clang only): just the library and the fuzzers, under ASan + UBSan.
@@ -21,6 +23,13 @@ add_compile_options(-fno-math-errno)
 if(ADAPTRACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(ADAPTRACE_TSAN)
+  if(ADAPTRACE_SANITIZE)
+    message(FATAL_ERROR "ADAPTRACE_TSAN and ADAPTRACE_SANITIZE cannot be used together")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 if(ADAPTRACE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what adaptrace needs from Debian 12 (only what is missing) and builds it.
-#   tools/setup.sh [--sanitize]     -> build/ (Release) or build-sanitize/ (ASan + UBSan)
+#   tools/setup.sh [--sanitize|--tsan]
+#     -> build/ (Release), build-sanitize/ (ASan + UBSan) or build-tsan/ (ThreadSanitizer)
 # Idempotent: with everything installed and nothing changed it returns in seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +29,14 @@ if [ "${1:-}" = "--sanitize" ]; then
   # -O1 -g1: quick to build and still fast enough to run the suite; asserts on.
   cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
     -DADAPTRACE_SANITIZE=ON -DADAPTRACE_BUILD_BENCH=OFF)
+elif [ "${1:-}" = "--tsan" ]; then
+  build_dir=build-tsan
+  # -O1 -g1 (asserts on): TSan slows the renderer 5-15x, so keep the code optimised.
+  cmake_args=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
+    -DADAPTRACE_TSAN=ON -DADAPTRACE_BUILD_BENCH=OFF)
+elif [ -n "${1:-}" ]; then
+  echo "usage: tools/setup.sh [--sanitize|--tsan]" >&2
+  exit 2
 fi
 if [ ! -f "$build_dir/build.ninja" ]; then
   cmake -S . -B "$build_dir" "${cmake_args[@]}" >&2

@@ -3,6 +3,7 @@
 #include <adaptrace/progress.h>
 #include <adaptrace/renderer.h>
 #include <adaptrace/sample_streams.h>
+#include <adaptrace/thread_sanitizer.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -136,8 +137,12 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
                               options.show_progress);
     tbb::task_arena arena(threads);
+    // TBB's hand-overs are invisible to TSan (thread_sanitizer.h): state them, with one
+    // address per direction so that the tiles stay unordered among themselves.
+    TsanRelease(&tiles);  // the film and the scene, made here, to the workers
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const auto& range) {
+        TsanAcquire(&tiles);
         for (size_t i = range.begin(); i != range.end(); ++i) {
           const Tile& tile = tiles[i];
           size_t pixels_done = 0;
@@ -150,8 +155,10 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
           result.counts += counts;
           result.pixels_done += pixels_done;
         }
+        TsanRelease(&result);  // the tiles' pixels, to the caller below
       });
     });
+    TsanAcquire(&result);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(
