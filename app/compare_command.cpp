@@ -5,6 +5,7 @@
 #include <adaptrace/compare_report.h>
 #include <adaptrace/errors.h>
 #include <adaptrace/film.h>
+#include <adaptrace/memory_budget.h>
 #include <adaptrace/progress.h>
 #include <adaptrace/scene_source.h>
 #include <fmt/format.h>
@@ -59,6 +60,9 @@ void RunCompare(const CompareArguments& args) {
   CompareJob job;
   job.scene = args.scene;
   job.plan = PlanComparison(description.render, request);
+  CheckMemory(
+      EstimateComparison(description, description.render, static_cast<int>(job.plan.runs.size())),
+      description.name);
   job.description = std::move(description);
   job.out = args.out;
   job.reference.rays = args.reference_rays;

@@ -7,6 +7,7 @@
 #include <adaptrace/compare_report.h>
 #include <adaptrace/errors.h>
 #include <adaptrace/film.h>
+#include <adaptrace/memory_budget.h>
 #include <adaptrace/paper_figures.h>
 #include <adaptrace/progress.h>
 #include <adaptrace/scene_source.h>
@@ -175,6 +176,10 @@ void RunFigures(const FiguresArguments& args) {
     request.methods = spec.methods;
     request.eps = spec.eps;
     job.plan = PlanComparison(job.description.render, request);
+    // The figures run one after the other: each must fit on its own.
+    CheckMemory(EstimateComparison(job.description, job.description.render,
+                                   static_cast<int>(job.plan.runs.size())),
+                job.scene);
     thumbnails.push_back(ThumbnailRun(job.plan, job.description.render));
     job.out = out / spec.name;
     job.reference.rays = args.reference_rays;

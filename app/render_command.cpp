@@ -6,6 +6,7 @@
 #include <adaptrace/film.h>
 #include <adaptrace/heatmaps.h>
 #include <adaptrace/image_io.h>
+#include <adaptrace/memory_budget.h>
 #include <adaptrace/renderer.h>
 #include <adaptrace/scene_source.h>
 #include <adaptrace/stats.h>
@@ -148,6 +149,11 @@ void RunRender(const RenderArguments& args) {
   if (args.height) description.image.height = *args.height;
   ApplyEffectFlags(args, description.render);
   CheckImageSize(description.image.width, description.image.height, description.name);
+  CheckMemory(
+      EstimateRender(
+          description, description.render,
+          {.png = !args.png.empty(), .exr = !args.exr.empty(), .heatmaps = !args.heatmap.empty()}),
+      description.name);
 
   // Refuse unwritable outputs before spending minutes on the render.
   if (!args.png.empty()) CheckWritable(args.png);

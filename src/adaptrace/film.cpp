@@ -1,15 +1,8 @@
 #include <adaptrace/errors.h>
 #include <adaptrace/film.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
 namespace adaptrace {
-
-size_t FilmBytesPerPixel(int tracked_effects) {
-  constexpr size_t kRayLayers = 5;  // ray-count layers in the EXR copy
-  return 2 * sizeof(Rgb) + sizeof(BasicRayCounts<uint32_t>) + kRayLayers * sizeof(float) +
-         tracked_effects * (sizeof(BasicEffectCounts<uint32_t>) + 3 * sizeof(float));
-}
 
 void CheckImageSize(int width, int height, const std::string& what) {
   if (width <= 0 || height <= 0)
@@ -19,13 +12,7 @@ void CheckImageSize(int width, int height, const std::string& what) {
     throw InputError(
         fmt::format("{}: image size {}x{} is too large (at most {} per side and {} pixels)", what,
                     width, height, kMaxImageSide, kMaxImagePixels));
-  const double needed = static_cast<double>(width) * height * FilmBytesPerPixel();
-  const double available =
-      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  if (available > 0 && needed > 0.75 * available)
-    throw InputError(fmt::format(
-        "{}: image size {}x{} needs {:.1f} GiB, more than this machine has ({:.1f} GiB)", what,
-        width, height, needed / (1 << 30), available / (1 << 30)));
+  // Whether the buffers fit in memory is memory_budget.h's question (CheckMemory).
 }
 
 Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)

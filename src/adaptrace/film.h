@@ -17,11 +17,9 @@ namespace adaptrace {
 constexpr int kMaxImageSide = 32768;
 constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
 
-// Bytes the film and its output copies take per pixel, with `tracked_effects` effects kept.
-size_t FilmBytesPerPixel(int tracked_effects = kEffectCount);
-
-// Refuses (InputError) a size of 0, an absurd size, or one whose buffers would not fit in
-// this machine's memory, before anything is allocated. `what` names the source of the size.
+// Refuses (InputError) a size of 0 or an absurd size, before anything is allocated. `what`
+// names the source of the size. Whether a render's buffers fit in this machine's memory is
+// checked by CheckMemory (memory_budget.h).
 void CheckImageSize(int width, int height, const std::string& what);
 
 class Film {

@@ -1,4 +1,5 @@
 #include <adaptrace/errors.h>
+#include <adaptrace/memory_budget.h>
 #include <adaptrace/mesh_loader.h>
 #include <assimp/BaseImporter.h>
 #include <assimp/config.h>
@@ -779,6 +780,11 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
       Fail(path,
            fmt::format("has {} vertices, more than 32-bit indices can address", vertex_count));
     }
+    // Our copy, Embree's and the BVH are still to come: refuse now if they cannot fit.
+    MemoryEstimate estimate;
+    estimate.Add(fmt::format("{} triangles and their BVH", triangle_count),
+                 MeshBytes(vertex_count, triangle_count));
+    CheckMemory(estimate, path.string());
     result.positions.reserve(vertex_count);
     if (with_normals) result.normals.reserve(vertex_count);
     result.triangles.reserve(triangle_count);
