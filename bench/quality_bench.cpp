@@ -65,27 +65,34 @@ int Main(int argc, char** argv) {
     options.threads = threads;
     const auto start = std::chrono::steady_clock::now();
     bool rendered = false;
-    const Image reference = ReferenceImage(scene, bench.effect, {reference_rays, cache}, options, &rendered);
+    const Image reference =
+        ReferenceImage(scene, bench.effect, {reference_rays, cache}, options, &rendered);
     const double reference_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("\n{} ({}), {}x{}, reference: {} {} rays ({}, {:.1f} s)\n", bench.scene,
                EffectName(bench.effect), width, height,
                bench.effect == Effect::kAa ? "stratified" : "uniform", reference_rays,
                rendered ? "rendered" : "cached", reference_seconds);
-    const std::vector<MethodResult> results =
-        CompareMethods(scene, RunsFor(description.render, bench.effect, max_rays), reference, options);
+    const std::vector<MethodResult> results = CompareMethods(
+        scene, RunsFor(description.render, bench.effect, max_rays), reference, options);
     double uniform_seconds = 0;
     for (const MethodResult& r : results)
       if (r.run.settings[bench.effect].method == Method::kUniform) uniform_seconds = r.seconds;
-    fmt::print("{:<14} {:>9} {:>8} {:>12} {:>9} {:>9} {:>10} {:>8} {:>8}\n", "method", "time s",
-               "speedup", "rays", "rays/px", "Mrays/s", "relMSE", "PSNR", "refined");
+    // "effect s": thread time inside the effect's estimator, per thread (the stats' time_s).
+    fmt::print("{:<14} {:>9} {:>9} {:>8} {:>12} {:>9} {:>9} {:>10} {:>8} {:>8}\n", "method",
+               "time s", "effect s", "speedup", "rays", "rays/px", "Mrays/s", "relMSE", "PSNR",
+               "refined");
     for (const MethodResult& r : results) {
       const auto& effect = r.counts.effect(bench.effect);
-      fmt::print("{:<14} {:>9.3f} {:>8.2f} {:>12} {:>9.1f} {:>9.2f} {:>10.2e} {:>8.2f} {:>7.1f}%\n",
-                 r.run.label, r.seconds, uniform_seconds / r.seconds, r.counts.rays.total(),
-                 r.rays_per_pixel, r.counts.rays.total() / r.seconds / 1e6, r.errors.rel_mse,
-                 r.errors.psnr,
-                 effect.points ? 100.0 * effect.refined / effect.points : 0.0);
+      const double effect_seconds =
+          r.effect_seconds.total[static_cast<int>(bench.effect)] / std::max(1, r.threads);
+      fmt::print(
+          "{:<14} {:>9.3f} {:>9.3f} {:>8.2f} {:>12} {:>9.1f} {:>9.2f} {:>10.2e} {:>8.2f} "
+          "{:>7.1f}%\n",
+          r.run.label, r.seconds, effect_seconds, uniform_seconds / r.seconds,
+          r.counts.rays.total(), r.rays_per_pixel, r.counts.rays.total() / r.seconds / 1e6,
+          r.errors.rel_mse, r.errors.psnr,
+          effect.points ? 100.0 * effect.refined / effect.points : 0.0);
     }
   }
   return 0;

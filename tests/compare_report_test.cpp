@@ -18,8 +18,8 @@ using testing::FreshFolder;
 using testing::ReadText;
 using testing::RunCli;
 
-const char* const kRunKeys[] = {"label",  "method", "eps",  "time_s", "rays",   "rays_per_pixel",
-                                "relmse", "rmse",   "psnr", "ssim",   "speedup"};
+const char* const kRunKeys[] = {"label",  "method", "eps",  "time_s", "rays",    "rays_per_pixel",
+                                "relmse", "rmse",   "psnr", "ssim",   "speedup", "effect_time_s"};
 
 int Count(const std::string& text, const std::string& part) {
   int count = 0;
@@ -80,6 +80,9 @@ TEST(CompareCli, TinyCompareWritesAConsistentReportAndReusesTheReference) {
     EXPECT_EQ(run["label"], labels[i]);
     EXPECT_EQ(run["letter"], std::string(1, static_cast<char>('a' + i)));
     EXPECT_GT(run["time_s"].get<double>(), 0);
+    // Hard shadows are the effect switched off: not timed.
+    EXPECT_EQ(run["effect_time_s"].get<double>() > 0, i > 0) << labels[i];
+    EXPECT_LE(run["effect_time_s"].get<double>(), run["time_s"].get<double>() * 1.01);
     EXPECT_GT(run["rays"].get<uint64_t>(), 0u);
     EXPECT_DOUBLE_EQ(run["rays_per_pixel"].get<double>(),
                      run["rays"].get<double>() / (32.0 * 24.0));

@@ -89,6 +89,8 @@ std::vector<MethodResult> CompareMethods(
     RenderResult rendered = Render(scene, run_options);
     MethodResult result{runs[i],
                         rendered.seconds,
+                        rendered.effect_seconds,
+                        rendered.threads,
                         rendered.counts,
                         rendered.film.ToImage(),
                         std::move(rendered.film),

@@ -27,6 +27,8 @@ struct MethodRun {
 struct MethodResult {
   MethodRun run;
   double seconds = 0;
+  EffectSeconds effect_seconds;  // thread time per effect (effect_timer.h)
+  int threads = 0;               // threads the run used
   RenderCounts counts;
   Image image;  // linear colour, with the film's layers
   Film film;    // for heatmaps
