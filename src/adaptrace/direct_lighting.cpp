@@ -96,8 +96,55 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
                                        const RandomStream& random, int begin, int end,
                                        bool assume_visible, LightSampleSums& sums,
                                        PixelCounts& counts) const {
-  for (int k = begin; k < end; ++k)
-    sums += SampleQuadLight(index, sp, random.Uniform2D(k), assume_visible, counts);
+  // Blocks of samples: the geometry of a block (light point, distance, cosines, weight) is
+  // computed lane by lane in plain loops the compiler vectorises, then the shadow rays are
+  // traced and the sums taken in sample order, so the sums are the same bits as adding
+  // SampleQuadLight's one by one.
+  constexpr int kBlock = 8;
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const Vec3 light_normal = light_normals_[index];
+  const bool specular = HasSpecularLobe(*sp.material);
+  for (int k0 = begin; k0 < end; k0 += kBlock) {
+    const int n = std::min(kBlock, end - k0);
+    alignas(32) float s[kBlock], t[kBlock];
+    for (int j = 0; j < n; ++j) {
+      const Vec2 st = random.Uniform2D(static_cast<uint64_t>(k0 + j));
+      s[j] = st.x, t[j] = st.y;
+    }
+    alignas(32) float tx[kBlock], ty[kBlock], tz[kBlock], inverse_distance[kBlock], weight[kBlock];
+    for (int j = 0; j < kBlock; ++j) {  // all lanes: fixed trip count, no remainder loop
+      const float sj = j < n ? s[j] : 0.5f, tj = j < n ? t[j] : 0.5f;
+      tx[j] = (light.corner.x + light.edge_u.x * sj) + light.edge_v.x * tj;
+      ty[j] = (light.corner.y + light.edge_u.y * sj) + light.edge_v.y * tj;
+      tz[j] = (light.corner.z + light.edge_u.z * sj) + light.edge_v.z * tj;
+      const float dx = tx[j] - sp.point.x, dy = ty[j] - sp.point.y, dz = tz[j] - sp.point.z;
+      const float inverse = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float cos_theta =
+          std::max(0.0f, sp.normal.x * dx + sp.normal.y * dy + sp.normal.z * dz) * inverse;
+      const float cos_light =
+          std::max(0.0f, -(light_normal.x * dx + light_normal.y * dy + light_normal.z * dz)) *
+          inverse;
+      inverse_distance[j] = inverse;
+      weight[j] = cos_theta * cos_light * (inverse * inverse);
+    }
+    for (int j = 0; j < n; ++j) {
+      const Vec3 target(tx[j], ty[j], tz[j]);
+      const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target,
+                                                     sp.time, counts, inverse_distance[j]);
+      LightSampleSums sample;
+      sample.count = 1;
+      sample.total_weight = weight[j];
+      if (visible && weight[j] > 0) {
+        sample.visible_weight = weight[j];
+        if (specular) {
+          const Vec3 wi = (target - sp.point) * inverse_distance[j];
+          sample.specular =
+              BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, wi) * light.radiance * weight[j];
+        }
+      }
+      sums += sample;
+    }
+  }
 }
 
 DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp,
