@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "interrupts.h"
 
 namespace adaptrace::cli {
 
@@ -75,9 +76,18 @@ void RunCompare(const CompareArguments& args) {
   options.threads = args.threads;
   options.seed = args.seed;
   options.show_progress = !args.quiet;
+  options.cancel = &InstallInterruptHandlers();
   CompareProgress progress(!args.quiet);
   PlanProgress(job, options, progress);
-  const CompareReport report = RunComparison(job, options, &progress);
+  const CompareReport report = [&] {
+    try {
+      return RunComparison(job, options, &progress);
+    } catch (const ComparisonCancelled& e) {
+      // The report is written only once every run is done: nothing half-made is left.
+      throw Interrupted(fmt::format("adaptrace: interrupted: {}; no report written to {}", e.what(),
+                                    job.out.string()));
+    }
+  }();
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {} renders in {}\n", progress.planned(),
                FormatDuration(progress.elapsed()));

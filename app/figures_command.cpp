@@ -20,6 +20,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "interrupts.h"
 
 namespace adaptrace::cli {
 
@@ -198,13 +199,23 @@ void RunFigures(const FiguresArguments& args) {
   options.threads = args.threads;
   options.seed = args.seed;
   options.show_progress = !args.quiet;
+  options.cancel = &InstallInterruptHandlers();
   CompareProgress progress(!args.quiet);
   for (const CompareJob& job : jobs) PlanProgress(job, options, progress);
 
   std::vector<GalleryEntry> gallery;
   for (size_t j = 0; j < jobs.size(); ++j) {
     const CompareJob& job = jobs[j];
-    const CompareReport report = RunComparison(job, options, &progress);
+    const CompareReport report = [&] {
+      try {
+        return RunComparison(job, options, &progress);
+      } catch (const ComparisonCancelled& e) {
+        // Figures finished before keep their folders; the gallery is written only at the end.
+        throw Interrupted(fmt::format(
+            "adaptrace: interrupted in {}: {}; {} of {} figures done, no gallery written", job.name,
+            e.what(), j, jobs.size()));
+      }
+    }();
     const nlohmann::ordered_json results = CompareResultsJson(report);
     GalleryEntry entry;
     entry.name = job.name;

@@ -2,8 +2,8 @@
 // whole, valid file), exits non-zero; a second signal exits at once.
 
 #include <adaptrace/image_io.h>
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,15 +21,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A render that takes far longer than the test waits: 256 stratified AA rays per pixel
-// with 64 soft-shadow rays per point.
-pid_t StartLongRender(const std::filesystem::path& folder) {
-  const std::string png = (folder / "partial.png").string();
-  const std::string log = (folder / "render.log").string();
-  std::vector<std::string> args = {ADAPTRACE_CLI,   "render",    "-o",      png,         "--aa",
-                                   "stratified",    "--aa-rays", "256",     "--shadows", "uniform",
-                                   "--shadow-rays", "64",        "--width", "320",       "--height",
-                                   "240",           "--threads", "2"};
+// Starts the CLI with `args`, its standard error going to `log`.
+pid_t StartCli(std::vector<std::string> args, const std::filesystem::path& log_file) {
+  const std::string log = log_file.string();
+  args.insert(args.begin(), ADAPTRACE_CLI);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -41,6 +36,15 @@ pid_t StartLongRender(const std::filesystem::path& folder) {
   EXPECT_EQ(posix_spawn(&pid, ADAPTRACE_CLI, &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
   return pid;
+}
+
+// A render that takes far longer than the test waits: 256 stratified AA rays per pixel
+// with 64 soft-shadow rays per point.
+pid_t StartLongRender(const std::filesystem::path& folder) {
+  return StartCli({"render", "-o", (folder / "partial.png").string(), "--aa", "stratified",
+                   "--aa-rays", "256", "--shadows", "uniform", "--shadow-rays", "64", "--width",
+                   "320", "--height", "240", "--threads", "2"},
+                  folder / "render.log");
 }
 
 // Waits for the child to exit; returns its exit code, or -1 after `limit`.
@@ -108,6 +112,30 @@ TEST(Interrupt, SecondSignalExitsAtOnceWithoutAFile) {
   // Either nothing was written yet, or a complete file: never a half one.
   if (std::filesystem::exists(folder / "partial.png"))
     EXPECT_NO_THROW(ReadPng(folder / "partial.png"));
+}
+
+// A comparison whose reference (65536 shadow rays per point) takes minutes.
+TEST(Interrupt, ComparisonStopsWithoutAReportOrACachedReference) {
+  const auto folder = testing::FreshFolder("interrupt_compare");
+  const pid_t pid =
+      StartCli({"compare", "builtin:fig5", "--effect", "shadows", "--out",
+                (folder / "report").string(), "--cache", (folder / "cache").string(),
+                "--reference-rays", "65536", "--width", "160", "--height", "120", "--threads", "2"},
+               folder / "compare.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  double seconds = 0;
+  const int code = WaitFor(pid, std::chrono::seconds(30), &seconds);
+  const std::string log = testing::ReadText(folder / "compare.log");
+  EXPECT_EQ(code, 130) << log;
+  EXPECT_LT(seconds, 10.0);
+  EXPECT_NE(log.find("interrupted: the reference render was interrupted"), std::string::npos)
+      << log;
+  EXPECT_FALSE(std::filesystem::exists(folder / "report" / "index.html"));
+  EXPECT_FALSE(std::filesystem::exists(folder / "report" / "results.json"));
+  // A partial reference must never be cached: later comparisons would trust it.
+  EXPECT_TRUE(!std::filesystem::exists(folder / "cache") ||
+              std::filesystem::is_empty(folder / "cache"));
 }
 
 }  // namespace

@@ -68,8 +68,9 @@ Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& 
     return ReadExr(cached);
   }
   const RenderResult result = Render(scene, reference_options);
+  if (result.cancelled) throw ComparisonCancelled("the reference render was interrupted");
   Image image = result.film.ToImage();
-  if (!cached.empty() && !result.cancelled) {  // never cache a partial reference
+  if (!cached.empty()) {
     std::filesystem::create_directories(reference.cache_dir);
     WriteExr(cached, image);
   }
@@ -87,6 +88,8 @@ std::vector<MethodResult> CompareMethods(
     RenderOptions run_options = options;
     run_options.settings = runs[i].settings;
     RenderResult rendered = Render(scene, run_options);
+    if (rendered.cancelled)
+      throw ComparisonCancelled(fmt::format("the {} render was interrupted", runs[i].label));
     MethodResult result{runs[i],
                         rendered.seconds,
                         rendered.effect_seconds,

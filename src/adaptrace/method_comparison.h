@@ -14,10 +14,18 @@
 
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace adaptrace {
+
+// Thrown when `options.cancel` stopped one of the renders of a comparison: its results are
+// partial, so nothing is measured and nothing is cached.
+class ComparisonCancelled : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct MethodRun {
   std::string label;  // e.g. "uniform 256", "tum eps 0.05"
@@ -54,11 +62,13 @@ std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
                                          const RenderOptions& options);
 
 // Loads the cached reference or renders (and caches) it. `rendered` tells which happened.
+// Throws ComparisonCancelled when the render was cancelled.
 Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
                      const RenderOptions& options, bool* rendered = nullptr);
 
 // Renders each run (same seed and threads as `options`) and compares it with `reference`.
-// `progress(i, n, label)` is called before run i starts.
+// `progress(i, n, label)` is called before run i starts. Throws ComparisonCancelled when a
+// run was cancelled.
 std::vector<MethodResult> CompareMethods(
     const Scene& scene, const std::vector<MethodRun>& runs, const Image& reference,
     const RenderOptions& options,
