@@ -69,13 +69,19 @@ inline __m128 Reciprocal(__m128 a) {
 
 // The same for exactly four vertices with one edge per SSE lane: this runs once per
 // shading point and quad light, and scalar square roots and divisions dominated shading.
-float QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n) {
-  __m128 x = _mm_setr_ps(v[0].x, v[1].x, v[2].x, v[3].x);
-  __m128 y = _mm_setr_ps(v[0].y, v[1].y, v[2].y, v[3].y);
-  __m128 z = _mm_setr_ps(v[0].z, v[1].z, v[2].z, v[3].z);
-  const __m128 inv_length =
-      ReciprocalSqrt(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z)));
-  x = _mm_mul_ps(x, inv_length), y = _mm_mul_ps(y, inv_length), z = _mm_mul_ps(z, inv_length);
+// atan2(|a x b|, a . b) is the angle between a and b whatever their lengths, and
+// (a x b) / |a x b| the unit normal of their plane, so the vertices need no normalising.
+// Returns false (and leaves `sum`) for a vertex nearer than 1e-4 or farther than 1e8,
+// where |a|^2 |b|^2 sin^2 would underflow or overflow a float.
+bool QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n, float* sum) {
+  const __m128 x = _mm_setr_ps(v[0].x, v[1].x, v[2].x, v[3].x);
+  const __m128 y = _mm_setr_ps(v[0].y, v[1].y, v[2].y, v[3].y);
+  const __m128 z = _mm_setr_ps(v[0].z, v[1].z, v[2].z, v[3].z);
+  const __m128 length2 =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
+  const __m128 in_range = _mm_and_ps(_mm_cmplt_ps(length2, _mm_set1_ps(1e16f)),
+                                     _mm_cmpgt_ps(length2, _mm_set1_ps(1e-8f)));
+  if (_mm_movemask_ps(in_range) != 0xf) return false;
   // The next vertex of each edge: lanes rotated by one.
   const __m128 xn = _mm_shuffle_ps(x, x, _MM_SHUFFLE(0, 3, 2, 1));
   const __m128 yn = _mm_shuffle_ps(y, y, _MM_SHUFFLE(0, 3, 2, 1));
@@ -83,18 +89,21 @@ float QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n) {
   const __m128 cx = _mm_sub_ps(_mm_mul_ps(y, zn), _mm_mul_ps(z, yn));
   const __m128 cy = _mm_sub_ps(_mm_mul_ps(z, xn), _mm_mul_ps(x, zn));
   const __m128 cz = _mm_sub_ps(_mm_mul_ps(x, yn), _mm_mul_ps(y, xn));
-  const __m128 sin2 =
+  const __m128 cross2 =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, cx), _mm_mul_ps(cy, cy)), _mm_mul_ps(cz, cz));
-  const __m128 valid = _mm_cmpgt_ps(sin2, _mm_set1_ps(1e-24f));  // skip degenerate edges
-  const __m128 inv_sin = ReciprocalSqrt(_mm_max_ps(sin2, _mm_set1_ps(1e-24f)));
-  const __m128 sin_angle = _mm_mul_ps(sin2, inv_sin);
-  const __m128 cos_angle =
+  // Skip degenerate edges (sin^2 of their angle below 1e-24), relative to |a|^2 |b|^2.
+  const __m128 scale2 =
+      _mm_mul_ps(length2, _mm_shuffle_ps(length2, length2, _MM_SHUFFLE(0, 3, 2, 1)));
+  const __m128 valid = _mm_cmpgt_ps(cross2, _mm_mul_ps(scale2, _mm_set1_ps(1e-24f)));
+  const __m128 inv_cross = ReciprocalSqrt(_mm_max_ps(cross2, _mm_set1_ps(1e-37f)));
+  const __m128 sin_scaled = _mm_mul_ps(cross2, inv_cross);  // |a||b| sin
+  const __m128 cos_scaled =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, xn), _mm_mul_ps(y, yn)), _mm_mul_ps(z, zn));
   // atan2(sin, cos) as in FastAtan2NonNegativeY, with selects instead of branches.
-  const __m128 abs_cos = _mm_andnot_ps(_mm_set1_ps(-0.0f), cos_angle);
+  const __m128 abs_cos = _mm_andnot_ps(_mm_set1_ps(-0.0f), cos_scaled);
   const __m128 ratio =
-      _mm_mul_ps(_mm_min_ps(abs_cos, sin_angle),
-                 Reciprocal(_mm_max_ps(_mm_max_ps(abs_cos, sin_angle), _mm_set1_ps(1e-30f))));
+      _mm_mul_ps(_mm_min_ps(abs_cos, sin_scaled),
+                 Reciprocal(_mm_max_ps(_mm_max_ps(abs_cos, sin_scaled), _mm_set1_ps(1e-37f))));
   const __m128 r2 = _mm_mul_ps(ratio, ratio);
   __m128 poly = _mm_add_ps(_mm_set1_ps(-0.0851330f), _mm_mul_ps(r2, _mm_set1_ps(0.0208351f)));
   poly = _mm_add_ps(_mm_set1_ps(0.1801410f), _mm_mul_ps(r2, poly));
@@ -105,21 +114,20 @@ float QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n) {
     return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
   };
   angle =
-      select(_mm_cmpgt_ps(sin_angle, abs_cos), _mm_sub_ps(_mm_set1_ps(0.5f * kPi), angle), angle);
-  angle =
-      select(_mm_cmplt_ps(cos_angle, _mm_setzero_ps()), _mm_sub_ps(_mm_set1_ps(kPi), angle), angle);
+      select(_mm_cmpgt_ps(sin_scaled, abs_cos), _mm_sub_ps(_mm_set1_ps(0.5f * kPi), angle), angle);
+  angle = select(_mm_cmplt_ps(cos_scaled, _mm_setzero_ps()), _mm_sub_ps(_mm_set1_ps(kPi), angle),
+                 angle);
   const __m128 projected =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, _mm_set1_ps(n.x)), _mm_mul_ps(cy, _mm_set1_ps(n.y))),
                  _mm_mul_ps(cz, _mm_set1_ps(n.z)));
-  const __m128 term = _mm_and_ps(valid, _mm_mul_ps(_mm_mul_ps(angle, projected), inv_sin));
+  const __m128 term = _mm_and_ps(valid, _mm_mul_ps(_mm_mul_ps(angle, projected), inv_cross));
   alignas(16) float lanes[4];
   _mm_store_ps(lanes, term);
-  return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+  *sum = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+  return true;
 }
 #else
-float QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n) {
-  return PolygonFormFactorSum(v, 4, n);
-}
+bool QuadFormFactorSum(const std::array<Vec3, 4>&, const Vec3&, float*) { return false; }
 #endif
 
 }  // namespace
@@ -155,7 +163,7 @@ Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
   float sum;
   if (Dot(corners[0], n) >= 0 && Dot(corners[1], n) >= 0 && Dot(corners[2], n) >= 0 &&
       Dot(corners[3], n) >= 0) {
-    sum = QuadFormFactorSum(corners, n);
+    if (!QuadFormFactorSum(corners, n, &sum)) sum = PolygonFormFactorSum(corners, 4, n);
   } else {
     std::array<Vec3, 5> clipped;
     const int count = ClipToHemisphere(corners, n, clipped);
