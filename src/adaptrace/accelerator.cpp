@@ -285,16 +285,24 @@ Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique
 
 Accelerator::~Accelerator() = default;
 
-bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
-  if (t_ray_log) [[unlikely]]
-    t_ray_log->closest.push_back(ray);
+namespace {
+// One closest-hit query, as Embree answers it (geomID invalid when nothing was hit).
+RTCRayHit TraceClosest(RTCScene scene, const Ray& ray) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rayhit;
   FillRay(ray, &rayhit.ray);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->rtc_scene, &context, &rayhit);
+  rtcIntersect1(scene, &context, &rayhit);
+  return rayhit;
+}
+}  // namespace
+
+bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
+  if (t_ray_log) [[unlikely]]
+    t_ray_log->closest.push_back(ray);
+  const RTCRayHit rayhit = TraceClosest(impl_->rtc_scene, ray);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   impl_->FillHit(ray, rayhit.ray.tfar, rayhit.hit.geomID, rayhit.hit.primID, rayhit.hit.u,
                  rayhit.hit.v, Vec3(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z), hit);
@@ -302,14 +310,7 @@ bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
 }
 
 bool Accelerator::IntersectRaw(const Ray& ray) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rayhit;
-  FillRay(ray, &rayhit.ray);
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->rtc_scene, &context, &rayhit);
-  return rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  return TraceClosest(impl_->rtc_scene, ray).hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
 
 bool Accelerator::Occluded(const Ray& ray) const {
