@@ -84,8 +84,7 @@ int Main(int argc, char** argv) {
                "refined");
     for (const MethodResult& r : results) {
       const auto& effect = r.counts.effect(bench.effect);
-      const double effect_seconds =
-          r.effect_seconds.total[static_cast<int>(bench.effect)] / std::max(1, r.threads);
+      const double effect_seconds = r.effect_seconds.TotalPerThread(bench.effect, r.threads);
       fmt::print(
           "{:<14} {:>9.3f} {:>9.3f} {:>8.2f} {:>12} {:>9.1f} {:>9.2f} {:>10.2e} {:>8.2f} "
           "{:>7.1f}%\n",

@@ -219,8 +219,9 @@ TEST_P(LambertWithoutAcne, NoPixelIsDarkerThanTheUnshadowedLambertValue) {
     }
   EXPECT_GT(lit, 500);
   // Seen from outside or along the floor, the light grazes part of the picture.
-  if (c.name.find("Inside") == std::string::npos && c.name != "QuadFromBehind")
+  if (c.name.find("Inside") == std::string::npos && c.name != "QuadFromBehind") {
     EXPECT_GT(grazing, 0);
+  }
   EXPECT_EQ(darker, 0) << "of " << lit << " lit pixels; first " << first;
 }
 

@@ -110,8 +110,9 @@ TEST(Interrupt, SecondSignalExitsAtOnceWithoutAFile) {
   EXPECT_EQ(WaitFor(pid, std::chrono::seconds(30), &seconds), 130);
   EXPECT_TRUE(NoTemporaryFiles(folder));
   // Either nothing was written yet, or a complete file: never a half one.
-  if (std::filesystem::exists(folder / "partial.png"))
+  if (std::filesystem::exists(folder / "partial.png")) {
     EXPECT_NO_THROW(ReadPng(folder / "partial.png"));
+  }
 }
 
 // A comparison whose reference (65536 shadow rays per point) takes minutes.

@@ -18,7 +18,7 @@ struct GeometryRecord {
   std::vector<int> sphere_index;   // kSpheres: primID -> SceneDescription::spheres index
   std::vector<Vec3> quad_normal;   // kQuads: primID -> unit normal
   std::vector<Vec3> quad_corner;   // kQuads: primID -> corner (of a static quad)
-  std::vector<Vec3> quad_extent;   // kQuads: primID -> |edge_u| + |edge_v| per axis
+  std::vector<float> quad_scale;   // kQuads: primID -> largest of |edge_u| + |edge_v| per axis
   bool moving = false;             // two time steps: hits are not put back on the surface
   std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
   std::vector<int> quad_light;     // kQuads: primID -> light index or -1
@@ -173,7 +173,7 @@ struct Accelerator::Impl {
       for (unsigned c = 0; c < 4; ++c) index[4 * k + c] = static_cast<unsigned>(4 * k + c);
       record.quad_normal.push_back(Normalize(Cross(quads[k].edge_u, quads[k].edge_v)));
       record.quad_corner.push_back(quads[k].corner);
-      record.quad_extent.push_back(AbsVec(quads[k].edge_u) + AbsVec(quads[k].edge_v));
+      record.quad_scale.push_back(MaxComponent(AbsVec(quads[k].edge_u) + AbsVec(quads[k].edge_v)));
       record.quad_material.push_back(quads[k].material);
       record.quad_light.push_back(quads[k].light);
     }
@@ -232,7 +232,7 @@ struct Accelerator::Impl {
         hit->light = record.quad_light[prim_id];
         if (!record.moving)
           hit->point = OntoPlane(hit->point, record.quad_corner[prim_id], hit->geometric_normal);
-        hit->scale = MaxComponent(record.quad_extent[prim_id]);
+        hit->scale = record.quad_scale[prim_id];
         break;
       case GeometryKind::kMesh: {
         const TriangleMesh& mesh = scene.meshes[record.mesh_index];

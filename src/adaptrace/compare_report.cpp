@@ -719,8 +719,7 @@ Json RunJson(const CompareReport& report, size_t i) {
   row["settings"] = SettingsSummary(run.run.settings);
   row["time_s"] = r.seconds;
   // Time inside the compared effect's estimator, per thread (as the stats' effects.<e>.time_s).
-  row["effect_time_s"] =
-      r.effect_seconds.total[static_cast<int>(report.plan.effects[0])] / std::max(1, r.threads);
+  row["effect_time_s"] = r.effect_seconds.TotalPerThread(report.plan.effects[0], r.threads);
   row["rays"] = r.counts.rays.total();
   row["camera_rays"] = r.counts.rays.camera;
   row["shadow_rays"] = r.counts.rays.shadow;

@@ -29,6 +29,37 @@ bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& tar
   ++counts.rays.shadow;
   return !accelerator.Occluded(shadow);
 }
+
+// Where a shadow sample lands, seen from the shading point: 1/r and the irradiance
+// integrand g = cos(theta) cos(theta_light) / r^2. One square root and one division: this
+// runs for every shadow ray.
+struct SampleGeometry {
+  float inverse_distance;
+  float weight;
+};
+SampleGeometry LightSampleGeometry(const Vec3& to_light, const Vec3& normal,
+                                   const Vec3& light_normal) {
+  const float inverse_distance = 1.0f / std::sqrt(Dot(to_light, to_light));
+  const float cos_theta = std::max(0.0f, Dot(normal, to_light)) * inverse_distance;
+  const float cos_light = std::max(0.0f, -Dot(light_normal, to_light)) * inverse_distance;
+  return {inverse_distance, cos_theta * cos_light * (inverse_distance * inverse_distance)};
+}
+
+// One sample's sums once its visibility is known; `specular`: the material has a lobe.
+inline LightSampleSums SampleSums(const ShadingPoint& sp, const QuadLight& light,
+                                  const Vec3& to_light, const SampleGeometry& geometry,
+                                  bool visible, bool specular) {
+  LightSampleSums sums;
+  sums.count = 1;
+  sums.total_weight = geometry.weight;
+  if (!visible || geometry.weight <= 0) return sums;
+  sums.visible_weight = geometry.weight;
+  if (specular)
+    sums.specular =
+        BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, to_light * geometry.inverse_distance) *
+        light.radiance * geometry.weight;
+  return sums;
+}
 }  // namespace
 
 Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
@@ -96,13 +127,13 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
                                        const RandomStream& random, int begin, int end,
                                        bool assume_visible, LightSampleSums& sums,
                                        PixelCounts& counts) const {
-  // Blocks of samples: the geometry of a block (light point, distance, cosines, weight) is
-  // computed lane by lane in plain loops the compiler vectorises, then the shadow rays are
-  // traced and the sums taken in sample order, so the sums are the same bits as adding
+  // Blocks of samples: first the geometry of a block, LightSampleGeometry lane by lane in
+  // plain float arrays the compiler vectorises (the same operations in the same order), then
+  // the shadow rays and sums in sample order, so the sums are the same bits as adding
   // SampleQuadLight's one by one.
   constexpr int kBlock = 8;
   const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3 light_normal = light_normals_[index];
+  const Vec3& light_normal = light_normals_[index];
   const bool specular = HasSpecularLobe(*sp.material);
   for (int k0 = begin; k0 < end; k0 += kBlock) {
     const int n = std::min(kBlock, end - k0);
@@ -129,20 +160,10 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
     }
     for (int j = 0; j < n; ++j) {
       const Vec3 target(tx[j], ty[j], tz[j]);
+      const SampleGeometry geometry{inverse_distance[j], weight[j]};
       const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target,
-                                                     sp.time, counts, inverse_distance[j]);
-      LightSampleSums sample;
-      sample.count = 1;
-      sample.total_weight = weight[j];
-      if (visible && weight[j] > 0) {
-        sample.visible_weight = weight[j];
-        if (specular) {
-          const Vec3 wi = (target - sp.point) * inverse_distance[j];
-          sample.specular =
-              BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, wi) * light.radiance * weight[j];
-        }
-      }
-      sums += sample;
+                                                     sp.time, counts, geometry.inverse_distance);
+      sums += SampleSums(sp, light, target - sp.point, geometry, visible, specular);
     }
   }
 }
@@ -234,22 +255,10 @@ LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoi
                                                      PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
   const Vec3 to_light = target - sp.point;
-  // One square root and one division per sample: this runs for every shadow ray.
-  const float inverse_distance = 1.0f / std::sqrt(Dot(to_light, to_light));
-  const float cos_theta = std::max(0.0f, Dot(sp.normal, to_light)) * inverse_distance;
-  const float cos_light = std::max(0.0f, -Dot(light_normals_[index], to_light)) * inverse_distance;
-  LightSampleSums sums;
-  sums.count = 1;
-  sums.total_weight = cos_theta * cos_light * (inverse_distance * inverse_distance);
+  const SampleGeometry geometry = LightSampleGeometry(to_light, sp.normal, light_normals_[index]);
   const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time,
-                                                 counts, inverse_distance);
-  if (!visible || sums.total_weight <= 0) return sums;
-  sums.visible_weight = sums.total_weight;
-  if (HasSpecularLobe(*sp.material))
-    sums.specular =
-        BlinnPhongSpecular(*sp.material, sp.normal, sp.wo, to_light * inverse_distance) *
-        light.radiance * sums.total_weight;
-  return sums;
+                                                 counts, geometry.inverse_distance);
+  return SampleSums(sp, light, to_light, geometry, visible, HasSpecularLobe(*sp.material));
 }
 
 Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,

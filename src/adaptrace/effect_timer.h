@@ -16,6 +16,7 @@
 
 #include <adaptrace/render_settings.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -49,6 +50,14 @@ struct EffectTicks {
 struct EffectSeconds {
   std::array<double, kEffectCount> total{};
   std::array<double, kEffectCount> self{};
+
+  // Spread over the render's threads: comparable with its wall time (the stats' time_s).
+  double TotalPerThread(Effect e, int threads) const {
+    return total[static_cast<int>(e)] / std::max(1, threads);
+  }
+  double SelfPerThread(Effect e, int threads) const {
+    return self[static_cast<int>(e)] / std::max(1, threads);
+  }
 };
 
 // Times the enclosing scope for the effects in `mask` (bit i = effect i), when the calling

@@ -6,14 +6,13 @@
 #include <adaptrace/sample_streams.h>
 #include <adaptrace/sampling.h>
 
-#include <algorithm>
 #include <cassert>
 
 namespace adaptrace {
 
 Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3& direction) {
-  const float distance =
-      kRayOffsetPerScale * std::max(hit.scale, MaxAbsComponent(hit.point)) + 1e-30f;
+  // hit.scale already covers the point's own coordinates (Accelerator fills it so).
+  const float distance = kRayOffsetPerScale * hit.scale + 1e-30f;
   const Vec3 offset = face_normal * distance;
   return Dot(direction, face_normal) >= 0 ? hit.point + offset : hit.point - offset;
 }

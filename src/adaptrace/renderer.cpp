@@ -123,7 +123,8 @@ std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
 
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int width = scene.camera().width(), height = scene.camera().height();
-  RenderResult result{Film(width, height, TrackedEffects(options.settings)), {}, 0, 0};
+  RenderResult result{
+      Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}};
   const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
   const TileRenderer renderer(scene, options);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();

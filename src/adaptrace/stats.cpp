@@ -14,11 +14,6 @@ double MraysPerSecond(const RenderResult& result) {
   return result.seconds > 0 ? static_cast<double>(result.rays().total()) / result.seconds / 1e6 : 0;
 }
 
-// Thread seconds spread over the threads: comparable with the render's wall time_s.
-double PerThread(double thread_seconds, int threads) {
-  return threads > 0 ? thread_seconds / threads : thread_seconds;
-}
-
 nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
                           const BasicEffectCounts<uint64_t>& counts, const RenderResult& result) {
   nlohmann::json json;
@@ -29,9 +24,8 @@ nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
   json["max_rays_per_point"] = counts.max_rays_per_point;
   json["mean_rays_per_point"] =
       counts.points ? static_cast<double>(counts.rays) / static_cast<double>(counts.points) : 0.0;
-  const int e = static_cast<int>(effect);
-  json["time_s"] = PerThread(result.effect_seconds.total[e], result.threads);
-  json["self_time_s"] = PerThread(result.effect_seconds.self[e], result.threads);
+  json["time_s"] = result.effect_seconds.TotalPerThread(effect, result.threads);
+  json["self_time_s"] = result.effect_seconds.SelfPerThread(effect, result.threads);
   // eps as the decimal the user wrote (0.05), not the float widened to double.
   json["settings"] = {{"rays", settings.rays}, {"eps", std::stod(fmt::format("{}", settings.eps))}};
   if (settings.method == Method::kSqm)
@@ -81,14 +75,13 @@ std::string RenderSummary(const RenderOptions& options, const RenderResult& resu
     const EffectSettings& settings = options.settings[e];
     const auto& c = result.counts.effect(e);
     if (settings.method == Method::kOff || c.points == 0) continue;
-    const int i = static_cast<int>(e);
     summary += fmt::format(
         "\n  {:<7} {:<10} {} points, {} refined, {} rays (mean {:.2f}, max {} per point), "
         "{:.3f} s ({:.3f} s self)",
         EffectName(e), MethodName(e, settings.method), c.points, c.refined, c.rays,
         static_cast<double>(c.rays) / static_cast<double>(c.points), c.max_rays_per_point,
-        PerThread(result.effect_seconds.total[i], result.threads),
-        PerThread(result.effect_seconds.self[i], result.threads));
+        result.effect_seconds.TotalPerThread(e, result.threads),
+        result.effect_seconds.SelfPerThread(e, result.threads));
   }
   return summary;
 }
