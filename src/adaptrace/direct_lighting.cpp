@@ -68,7 +68,7 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
   const auto& lights = scene_.description().quad_lights;
   for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
     if (!QuadLightReaches(lights[i], sp.point, sp.normal)) continue;
-    radiance += EstimateQuadLight(i, sp, path.Child(streams::kShadow + i), counts);
+    radiance += EstimateQuadLight(i, sp, path, counts);
   }
   return radiance;
 }
@@ -91,25 +91,27 @@ Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) con
   return radiance;
 }
 
-Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const RandomStream& random,
+Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const RandomStream& path,
                                       PixelCounts& counts) const {
   const bool timed = shadows_.method != Method::kOff;
   const EffectTimer timer(timed ? EffectTimer::Bit(Effect::kShadows) : 0);
   const int shadow_rays_before = static_cast<int>(counts.rays.shadow);
   LightEstimate estimate;
+  // Derived only by the methods that sample: hashing it costs more than a hard shadow.
+  const auto random = [&] { return path.Child(streams::kShadow + index); };
   switch (shadows_.method) {
     case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
       estimate.sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
       break;
     case Method::kFpm:
     case Method::kTpm:
-      estimate = PenumbraMethod(index, sp, random, counts);
+      estimate = PenumbraMethod(index, sp, random(), counts);
       break;
     case Method::kSqm:
-      estimate = QuadrantMethod(index, sp, random, counts);
+      estimate = QuadrantMethod(index, sp, random(), counts);
       break;
     default:
-      AddUniformSamples(index, sp, random, 0, shadows_.rays, false, estimate.sums, counts);
+      AddUniformSamples(index, sp, random(), 0, shadows_.rays, false, estimate.sums, counts);
   }
   // Every sample (or the centre) fell on the part of the light below the horizon, so they
   // say nothing about the part above it: one more ray, to that part's centre, decides.

@@ -82,8 +82,9 @@ class DirectLighting {
   };
 
   Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
-  // One quad light by the configured method, counted once for the shadows effect.
-  Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& random,
+  // One quad light by the configured method, counted once for the shadows effect. Its
+  // samples come from the path's stream kShadow + light.
+  Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& path,
                         PixelCounts& counts) const;
   // Samples [begin, end) of the uniform pattern added to `sums`.
   void AddUniformSamples(int light, const ShadingPoint& sp, const RandomStream& random, int begin,

@@ -30,21 +30,28 @@ struct Vec2 {
 class RandomStream {
  public:
   constexpr explicit RandomStream(uint64_t key) : key_(MixBits(key)) {}
+  constexpr RandomStream() = default;  // for arrays filled before use
 
   // A derived, statistically independent stream, e.g. for one shading point's shadow rays.
   constexpr RandomStream Child(uint64_t tag) const { return RandomStream(HashCombine(key_, tag)); }
 
   constexpr float Uniform(uint64_t sample_index, uint32_t dimension = 0) const {
-    const uint64_t bits = HashCombine(HashCombine(key_, sample_index), dimension);
-    return static_cast<float>(bits >> 40) * 0x1p-24f;  // 24 bits: exactly representable
+    return ToUnit(HashCombine(HashCombine(key_, sample_index), dimension));
   }
+  // Uniform(i, d) and Uniform(i, d + 1), sharing the sample's hash.
   constexpr Vec2 Uniform2D(uint64_t sample_index, uint32_t first_dimension = 0) const {
-    return {Uniform(sample_index, first_dimension), Uniform(sample_index, first_dimension + 1)};
+    const uint64_t sample = HashCombine(key_, sample_index);
+    return {ToUnit(HashCombine(sample, first_dimension)),
+            ToUnit(HashCombine(sample, first_dimension + 1))};
   }
   constexpr uint64_t key() const { return key_; }
 
  private:
-  uint64_t key_;
+  static constexpr float ToUnit(uint64_t bits) {
+    return static_cast<float>(bits >> 40) * 0x1p-24f;  // 24 bits: exactly representable
+  }
+
+  uint64_t key_ = 0;
 };
 
 // The stream of one pixel for one render seed.

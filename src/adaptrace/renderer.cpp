@@ -81,6 +81,7 @@ class TileRenderer {
   void RenderRowOneRayPerPixel(int x0, int x1, int y, Film& film, RenderCounts& totals) const {
     std::array<Ray, kPacket> rays;
     std::array<SurfaceHit, kPacket> hits;
+    std::array<RandomStream, kPacket> paths;
     bool found[kPacket];
     {
       for (int x_start = x0; x_start < x1; x_start += kPacket) {
@@ -90,6 +91,7 @@ class TileRenderer {
           const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
           rays[i] =
               scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel));
+          paths[i] = pixel.Child(streams::kPath);
         }
         scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
         for (int i = 0; i < count; ++i) {
@@ -98,9 +100,8 @@ class TileRenderer {
           counts.rays.camera = 1;
           for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
             counts.effect(e).AddPoint(1, false);
-          const RandomStream path = PixelStream(options_.seed, x, y).Child(streams::kPath);
           const Rgb colour = estimator_.integrator().Shade(rays[i], found[i] ? &hits[i] : nullptr,
-                                                           {}, path, counts);
+                                                           {}, paths[i], counts);
           film.Set(x, y, colour, counts);
           totals += counts;
         }
