@@ -382,12 +382,17 @@ size_t Accelerator::RayLog::size() const {
 
 void Accelerator::SetThreadRayLog(RayLog* log) { t_ray_log = log; }
 
-size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end) const {
+size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end, bool single_rays) const {
   const auto part = [&](size_t n) { return std::pair{n * begin / 1000, n * end / 1000}; };
   size_t hits = 0;
   const auto [p0, p1] = part(log.packets.size());
-  for (size_t i = p0; i < p1; ++i)
-    hits += IntersectPacketRaw(log.packets[i].data(), static_cast<int>(log.packets[i].size()));
+  for (size_t i = p0; i < p1; ++i) {
+    if (!single_rays) {
+      hits += IntersectPacketRaw(log.packets[i].data(), static_cast<int>(log.packets[i].size()));
+      continue;
+    }
+    for (const Ray& ray : log.packets[i]) hits += IntersectRaw(ray);
+  }
   const auto [c0, c1] = part(log.closest.size());
   for (size_t i = c0; i < c1; ++i) hits += IntersectRaw(log.closest[i]);
   const auto [o0, o1] = part(log.occlusion.size());

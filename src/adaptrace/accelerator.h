@@ -43,9 +43,10 @@ class Accelerator {
     size_t size() const;
   };
   static void SetThreadRayLog(RayLog* log);
-  // Traces a log's rays again (same calls: packets as packets) and returns how many hit.
+  // Traces a log's rays again and returns how many hit: the same calls (packets as
+  // packets), or with `single_rays` every query one ray at a time.
   size_t Replay(const RayLog& log, size_t begin_fraction_of_1000 = 0,
-                size_t end_fraction_of_1000 = 1000) const;
+                size_t end_fraction_of_1000 = 1000, bool single_rays = false) const;
 
  private:
   struct Impl;

@@ -13,20 +13,12 @@ Camera::Camera(const CameraDescription& d, int width, int height)
   focus_distance_ = d.focus_distance > 0 ? d.focus_distance : Length(d.target - d.eye);
 }
 
-Ray Camera::GenerateRay(const CameraSample& sample) const {
-  const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
-  const float ndc_y = 1.0f - 2.0f * sample.film.y / static_cast<float>(height_);
-  const Vec3 direction = forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
-  Ray ray;
-  ray.time = sample.time;
-  if (aperture_radius_ <= 0) {
-    ray.origin = eye_;
-    ray.direction = Normalize(direction);
-    return ray;
-  }
-  // Thin lens: every ray through the lens meets the pinhole ray on the plane of focus.
+Ray Camera::ThinLensRay(const Vec3& direction, const CameraSample& sample) const {
+  // Every ray through the lens meets the pinhole ray on the plane of focus.
   const Vec3 focus_point = eye_ + direction * focus_distance_;
   const Vec2 disc = SampleUnitDisc(sample.lens);
+  Ray ray;
+  ray.time = sample.time;
   ray.origin = eye_ + (right_ * disc.x + up_ * disc.y) * aperture_radius_;
   ray.direction = Normalize(focus_point - ray.origin);
   return ray;

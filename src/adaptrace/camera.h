@@ -19,11 +19,26 @@ class Camera {
  public:
   Camera(const CameraDescription& description, int width, int height);
 
-  Ray GenerateRay(const CameraSample& sample) const;
+  // A unit-direction ray. Inline for the pinhole: camera rays are made in batches, and a
+  // call returning the ray made each caller copy it (a store-forwarding stall per ray).
+  Ray GenerateRay(const CameraSample& sample) const {
+    const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
+    const float ndc_y = 1.0f - 2.0f * sample.film.y / static_cast<float>(height_);
+    const Vec3 direction = forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
+    if (aperture_radius_ > 0) return ThinLensRay(direction, sample);
+    Ray ray;
+    ray.origin = eye_;
+    ray.direction = Normalize(direction);
+    ray.time = sample.time;
+    return ray;
+  }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
+  // The ray through the lens sample that meets the pinhole ray `direction` in focus.
+  Ray ThinLensRay(const Vec3& direction, const CameraSample& sample) const;
+
   Vec3 eye_;
   Vec3 right_, up_, forward_;       // orthonormal camera frame
   float half_width_, half_height_;  // of the image plane at distance 1
