@@ -13,15 +13,12 @@ Camera::Camera(const CameraDescription& d, int width, int height)
   focus_distance_ = d.focus_distance > 0 ? d.focus_distance : Length(d.target - d.eye);
 }
 
-Ray Camera::ThinLensRay(const Vec3& direction, const CameraSample& sample) const {
+void Camera::ThinLens(const Vec3& direction, const CameraSample& sample, Ray& ray) const {
   // Every ray through the lens meets the pinhole ray on the plane of focus.
   const Vec3 focus_point = eye_ + direction * focus_distance_;
   const Vec2 disc = SampleUnitDisc(sample.lens);
-  Ray ray;
-  ray.time = sample.time;
   ray.origin = eye_ + (right_ * disc.x + up_ * disc.y) * aperture_radius_;
   ray.direction = Normalize(focus_point - ray.origin);
-  return ray;
 }
 
 Vec2 SampleUnitDisc(Vec2 u) {

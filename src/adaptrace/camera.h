@@ -19,25 +19,32 @@ class Camera {
  public:
   Camera(const CameraDescription& description, int width, int height);
 
-  // A unit-direction ray. Inline for the pinhole: camera rays are made in batches, and a
-  // call returning the ray made each caller copy it (a store-forwarding stall per ray).
+  // A unit-direction ray through `sample`.
   Ray GenerateRay(const CameraSample& sample) const {
+    Ray ray;
+    GenerateRay(sample, ray);
+    return ray;
+  }
+  // The same, written in place: camera rays are made in batches, and copying a returned ray
+  // into the batch cost a store-forwarding stall per ray. Inline for the pinhole.
+  void GenerateRay(const CameraSample& sample, Ray& ray) const {
     const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
     const float ndc_y = 1.0f - 2.0f * sample.film.y / static_cast<float>(height_);
     const Vec3 direction = forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
-    if (aperture_radius_ > 0) return ThinLensRay(direction, sample);
-    Ray ray;
+    ray.tmin = 0;
+    ray.tmax = std::numeric_limits<float>::infinity();
+    ray.time = sample.time;
+    if (aperture_radius_ > 0) return ThinLens(direction, sample, ray);
     ray.origin = eye_;
     ray.direction = Normalize(direction);
-    ray.time = sample.time;
-    return ray;
   }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
-  // The ray through the lens sample that meets the pinhole ray `direction` in focus.
-  Ray ThinLensRay(const Vec3& direction, const CameraSample& sample) const;
+  // The origin and direction through the lens sample that meet the pinhole ray `direction`
+  // in focus.
+  void ThinLens(const Vec3& direction, const CameraSample& sample, Ray& ray) const;
 
   Vec3 eye_;
   Vec3 right_, up_, forward_;       // orthonormal camera frame

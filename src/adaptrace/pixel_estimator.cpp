@@ -57,7 +57,7 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
   bool found[kPacket];
   for (int j0 = 0; j0 < count; j0 += kPacket) {
     const int n = std::min(kPacket, count - j0);
-    for (int i = 0; i < n; ++i) rays[i] = scene_.camera().GenerateRay(samples[j0 + i]);
+    for (int i = 0; i < n; ++i) scene_.camera().GenerateRay(samples[j0 + i], rays[i]);
     scene_.accelerator().IntersectPacket(rays, n, hits, found);
     for (int i = 0; i < n; ++i)
       colours[j0 + i] = integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {},

@@ -40,13 +40,14 @@ class TileRenderer {
   // leaving the rest of the tile black.
   RenderCounts Render(const Tile& tile, Film& film, size_t& pixels_done) const {
     RenderCounts totals;
+    PacketBuffers buffers;
     for (int y = tile.y0; y < tile.y1; ++y) {
       if (Cancelled()) {
         FillBlack({tile.x0, y, tile.x1, tile.y1}, film);
         return totals;
       }
       if (estimator_.OneRayPerPixel()) {
-        RenderRowOneRayPerPixel(tile.x0, tile.x1, y, film, totals);
+        RenderRowOneRayPerPixel(tile.x0, tile.x1, y, buffers, film, totals);
         pixels_done += tile.x1 - tile.x0;
         continue;
       }
@@ -77,34 +78,39 @@ class TileRenderer {
   }
 
  private:
-  // One camera ray per pixel: packets run along the row, across pixels.
-  void RenderRowOneRayPerPixel(int x0, int x1, int y, Film& film, RenderCounts& totals) const {
+  // A packet's rays, hits and per-pixel state, made once per tile (not per row or pixel:
+  // their initialisation showed in profiles).
+  struct PacketBuffers {
     std::array<Ray, kPacket> rays;
     std::array<SurfaceHit, kPacket> hits;
     std::array<RandomStream, kPacket> paths;
+    std::array<PixelCounts, kPacket> counts;
     bool found[kPacket];
-    {
-      for (int x_start = x0; x_start < x1; x_start += kPacket) {
-        const int count = std::min(kPacket, x1 - x_start);
-        const EffectTimer timer(estimator_.PixelTimerMask());
-        for (int i = 0; i < count; ++i) {
-          const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
-          rays[i] =
-              scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel));
-          paths[i] = pixel.Child(streams::kPath);
-        }
-        scene_.accelerator().IntersectPacket(rays.data(), count, hits.data(), found);
-        for (int i = 0; i < count; ++i) {
-          const int x = x_start + i;
-          PixelCounts counts;
-          counts.rays.camera = 1;
-          for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
-            counts.effect(e).AddPoint(1, false);
-          const Rgb colour = estimator_.integrator().Shade(rays[i], found[i] ? &hits[i] : nullptr,
-                                                           {}, paths[i], counts);
-          film.Set(x, y, colour, counts);
-          totals += counts;
-        }
+  };
+
+  // One camera ray per pixel: packets run along the row, across pixels.
+  void RenderRowOneRayPerPixel(int x0, int x1, int y, PacketBuffers& b, Film& film,
+                               RenderCounts& totals) const {
+    for (int x_start = x0; x_start < x1; x_start += kPacket) {
+      const int count = std::min(kPacket, x1 - x_start);
+      const EffectTimer timer(estimator_.PixelTimerMask());
+      for (int i = 0; i < count; ++i) {
+        const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
+        scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
+                                    b.rays[i]);
+        b.paths[i] = pixel.Child(streams::kPath);
+      }
+      scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
+      b.counts.fill(PixelCounts{});
+      for (int i = 0; i < count; ++i) {
+        PixelCounts& counts = b.counts[i];
+        counts.rays.camera = 1;
+        for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+          counts.effect(e).AddPoint(1, false);
+        const Rgb colour = estimator_.integrator().Shade(
+            b.rays[i], b.found[i] ? &b.hits[i] : nullptr, {}, b.paths[i], counts);
+        film.Set(x_start + i, y, colour, counts);
+        totals += counts;
       }
     }
   }
