@@ -38,11 +38,12 @@ class RandomStream {
   constexpr float Uniform(uint64_t sample_index, uint32_t dimension = 0) const {
     return ToUnit(HashCombine(HashCombine(key_, sample_index), dimension));
   }
-  // Uniform(i, d) and Uniform(i, d + 1), sharing the sample's hash.
+  // Two numbers for one sample from a single 64-bit hash: its top two 24-bit fields. Half
+  // the hashing of two Uniform calls, and each shadow, lens and film sample draws one.
   constexpr Vec2 Uniform2D(uint64_t sample_index, uint32_t first_dimension = 0) const {
-    const uint64_t sample = HashCombine(key_, sample_index);
-    return {ToUnit(HashCombine(sample, first_dimension)),
-            ToUnit(HashCombine(sample, first_dimension + 1))};
+    uint64_t bits = HashCombine(key_, sample_index);
+    if (first_dimension != 0) bits = HashCombine(bits, first_dimension);
+    return {ToUnit(bits), ToUnit(bits << 24)};
   }
   constexpr uint64_t key() const { return key_; }
 
