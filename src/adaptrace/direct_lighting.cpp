@@ -9,8 +9,10 @@ namespace adaptrace {
 
 DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
     : scene_(scene), shadows_(shadows) {
-  for (const QuadLight& light : scene.description().quad_lights)
+  for (const QuadLight& light : scene.description().quad_lights) {
     light_normals_.push_back(light.Normal());
+    light_corners_.emplace_back(light);
+  }
 }
 
 namespace {
@@ -67,7 +69,7 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
   Rgb radiance = PointLights(sp, counts);
   const auto& lights = scene_.description().quad_lights;
   for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
-    if (!QuadLightReaches(lights[i], sp.point, sp.normal)) continue;
+    if (!QuadLightReaches(light_corners_[i], sp.point, sp.normal)) continue;
     radiance += EstimateQuadLight(i, sp, path, counts);
   }
   return radiance;
@@ -266,11 +268,11 @@ LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoi
 Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,
                                       const LightSampleSums& sums) const {
   if (sums.count <= 0 || sums.visible_weight <= 0) return Rgb(0.0f);
-  const QuadLight& light = scene_.description().quad_lights[index];
+  const QuadLightCorners& light = light_corners_[index];
   const float visible_fraction = sums.visible_weight / sums.total_weight;
   const Rgb diffuse = sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal) *
                       visible_fraction;
-  return diffuse + sums.specular * (light.Area() / sums.count);
+  return diffuse + sums.specular * (light.area / sums.count);
 }
 
 }  // namespace adaptrace

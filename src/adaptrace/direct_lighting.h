@@ -25,6 +25,7 @@
 //   SQM      one ray per light quadrant, recursing into quadrants whose contribution
 //            differs from the mean by > eps, to sqm_depth levels
 
+#include <adaptrace/lights.h>
 #include <adaptrace/ray_counts.h>
 #include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
@@ -99,7 +100,8 @@ class DirectLighting {
 
   const Scene& scene_;
   EffectSettings shadows_;
-  std::vector<Vec3> light_normals_;  // per quad light, computed once
+  std::vector<Vec3> light_normals_;              // per quad light, computed once
+  std::vector<QuadLightCorners> light_corners_;  // the same
 };
 
 // Shadow rays stop just short of the point they aim at, so they do not hit the light itself.

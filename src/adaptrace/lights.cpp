@@ -73,10 +73,7 @@ inline __m128 Reciprocal(__m128 a) {
 // (a x b) / |a x b| the unit normal of their plane, so the vertices need no normalising.
 // Returns false (and leaves `sum`) for a vertex nearer than 1e-4 or farther than 1e8,
 // where |a|^2 |b|^2 sin^2 would underflow or overflow a float.
-bool QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n, float* sum) {
-  const __m128 x = _mm_setr_ps(v[0].x, v[1].x, v[2].x, v[3].x);
-  const __m128 y = _mm_setr_ps(v[0].y, v[1].y, v[2].y, v[3].y);
-  const __m128 z = _mm_setr_ps(v[0].z, v[1].z, v[2].z, v[3].z);
+bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) {
   const __m128 length2 =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
   const __m128 in_range = _mm_and_ps(_mm_cmplt_ps(length2, _mm_set1_ps(1e16f)),
@@ -126,17 +123,28 @@ bool QuadFormFactorSum(const std::array<Vec3, 4>& v, const Vec3& n, float* sum) 
   *sum = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
   return true;
 }
-#else
-bool QuadFormFactorSum(const std::array<Vec3, 4>&, const Vec3&, float*) { return false; }
 #endif
 
 }  // namespace
 
+QuadLightCorners::QuadLightCorners(const QuadLight& light)
+    : corners{light.corner, light.corner + light.edge_u, light.corner + light.edge_u + light.edge_v,
+              light.corner + light.edge_v},
+      normal(Cross(light.edge_u, light.edge_v)),
+      area(light.Area()),
+      radiance(light.radiance) {
+  for (int i = 0; i < 4; ++i) x[i] = corners[i].x, y[i] = corners[i].y, z[i] = corners[i].z;
+}
+
+bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n) {
+  if (Dot(p - light.corners[0], light.normal) <= 0) return false;
+  bool above = false;
+  for (const Vec3& corner : light.corners) above |= Dot(corner - p, n) > 0;
+  return above;
+}
+
 bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n) {
-  if (Dot(p - light.corner, Cross(light.edge_u, light.edge_v)) <= 0) return false;
-  const Vec3 d = light.corner - p;
-  return Dot(d, n) > 0 || Dot(d + light.edge_u, n) > 0 || Dot(d + light.edge_v, n) > 0 ||
-         Dot(d + light.edge_u + light.edge_v, n) > 0;
+  return QuadLightReaches(QuadLightCorners(light), p, n);
 }
 
 Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n) {
@@ -151,19 +159,29 @@ Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Ve
   return p + sum / static_cast<float>(count);
 }
 
-Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
-  const Vec3 light_normal = Cross(light.edge_u, light.edge_v);
+Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n) {
   // The light emits only from its front (towards edge_u x edge_v).
-  if (Dot(p - light.corner, light_normal) <= 0) return Rgb(0.0f);
-  const std::array<Vec3, 4> corners = {light.corner - p, light.corner + light.edge_u - p,
-                                       light.corner + light.edge_u + light.edge_v - p,
-                                       light.corner + light.edge_v - p};
+  if (Dot(p - light.corners[0], light.normal) <= 0) return Rgb(0.0f);
   // Lambert: E = L/2 * sum over edges of angle(v_i, v_i+1) * n . unit(v_i x v_i+1), over
   // the part of the light above the horizon (usually all of it: no clipping needed).
   float sum;
+#if defined(__SSE2__)
+  const __m128 x = _mm_sub_ps(_mm_load_ps(light.x.data()), _mm_set1_ps(p.x));
+  const __m128 y = _mm_sub_ps(_mm_load_ps(light.y.data()), _mm_set1_ps(p.y));
+  const __m128 z = _mm_sub_ps(_mm_load_ps(light.z.data()), _mm_set1_ps(p.z));
+  // n . corner per lane, summed in Dot's order.
+  const __m128 height =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(n.x)), _mm_mul_ps(y, _mm_set1_ps(n.y))),
+                 _mm_mul_ps(z, _mm_set1_ps(n.z)));
+  const bool all_above = _mm_movemask_ps(_mm_cmpge_ps(height, _mm_setzero_ps())) == 0xf;
+  if (all_above && QuadFormFactorSum(x, y, z, n, &sum))
+    return light.radiance * (0.5f * std::abs(sum));
+#endif
+  const std::array<Vec3, 4> corners = {light.corners[0] - p, light.corners[1] - p,
+                                       light.corners[2] - p, light.corners[3] - p};
   if (Dot(corners[0], n) >= 0 && Dot(corners[1], n) >= 0 && Dot(corners[2], n) >= 0 &&
       Dot(corners[3], n) >= 0) {
-    if (!QuadFormFactorSum(corners, n, &sum)) sum = PolygonFormFactorSum(corners, 4, n);
+    sum = PolygonFormFactorSum(corners, 4, n);
   } else {
     std::array<Vec3, 5> clipped;
     const int count = ClipToHemisphere(corners, n, clipped);
@@ -172,6 +190,10 @@ Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
   }
   // The corner order winds clockwise seen from the lit side, which makes the sum negative.
   return light.radiance * (0.5f * std::abs(sum));
+}
+
+Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
+  return QuadLightIrradiance(QuadLightCorners(light), p, n);
 }
 
 }  // namespace adaptrace

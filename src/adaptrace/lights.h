@@ -4,15 +4,32 @@
 
 #include <adaptrace/scene_description.h>
 
+#include <array>
+
 namespace adaptrace {
+
+// A quad light's corners (in winding order: corner, + edge_u, + edge_u + edge_v, + edge_v)
+// and unnormalised normal, worked out once per light rather than once per shading point:
+// the closed forms below run for every point and light.
+struct QuadLightCorners {
+  explicit QuadLightCorners(const QuadLight& light);
+
+  std::array<Vec3, 4> corners;
+  alignas(16) std::array<float, 4> x, y, z;  // the same, one coordinate per array (SSE)
+  Vec3 normal;                               // edge_u x edge_v
+  float area;
+  Rgb radiance;
+};
 
 // Irradiance at p (surface normal n) from an unoccluded quad light, exactly: Lambert's
 // formula for a polygon, after clipping the light to the hemisphere above p. Zero when p
 // sees only the light's back.
+Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
 
 // Whether any of the light can shine on p: p is in front of it and some corner is above
 // p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.
+bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
 
 // The centre (vertex average) of the part of the light above p's horizon: where a single
