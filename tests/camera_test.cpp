@@ -1,6 +1,9 @@
 #include <adaptrace/camera.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace adaptrace {
 namespace {
 
@@ -71,6 +74,26 @@ TEST(Camera, UnitDiscMapStaysInsideTheDisc) {
       const Vec2 p = SampleUnitDisc({i / 10.0f, j / 10.0f});
       EXPECT_LE(p.x * p.x + p.y * p.y, 1.0f + 1e-5f);
     }
+}
+
+// The concentric map with its sines and cosines from libm, in double precision.
+TEST(Camera, UnitDiscMapMatchesTheConcentricMapExactly) {
+  double worst = 0;
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 200; ++j) {
+      const Vec2 u{i / 200.0f, j / 200.0f};
+      const double a = 2.0 * u.x - 1, b = 2.0 * u.y - 1;
+      double r = 0, phi = 0;
+      if (std::abs(a) > std::abs(b)) {
+        r = a, phi = (M_PI / 4) * (b / a);
+      } else if (b != 0) {
+        r = b, phi = M_PI / 2 - (M_PI / 4) * (a / b);
+      }
+      const Vec2 p = SampleUnitDisc(u);
+      worst =
+          std::max({worst, std::abs(p.x - r * std::cos(phi)), std::abs(p.y - r * std::sin(phi))});
+    }
+  EXPECT_LT(worst, 1e-6);
 }
 
 }  // namespace

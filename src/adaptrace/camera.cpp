@@ -21,18 +21,28 @@ void Camera::ThinLens(const Vec3& direction, const CameraSample& sample, Ray& ra
   ray.direction = Normalize(focus_point - ray.origin);
 }
 
+namespace {
+// cos and sin of x in [-pi/4, pi/4] by their Taylor series, within 3e-7: a third of a
+// thin-lens ray's time went to libm's sincosf.
+Vec2 CosSinQuarterPi(float x) {
+  const float x2 = x * x;
+  const float c =
+      1 + x2 * (-1.0f / 2 + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320))));
+  const float s = x * (1 + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040))));
+  return {c, s};
+}
+}  // namespace
+
 Vec2 SampleUnitDisc(Vec2 u) {
   const float a = 2 * u.x - 1, b = 2 * u.y - 1;
   if (a == 0 && b == 0) return {0, 0};
-  float r, phi;
-  if (std::abs(a) > std::abs(b)) {
-    r = a;
-    phi = (kPi / 4) * (b / a);
-  } else {
-    r = b;
-    phi = (kPi / 2) - (kPi / 4) * (a / b);
+  if (std::abs(a) > std::abs(b)) {  // phi = pi/4 * b/a
+    const Vec2 cs = CosSinQuarterPi((kPi / 4) * (b / a));
+    return {a * cs.x, a * cs.y};
   }
-  return {r * std::cos(phi), r * std::sin(phi)};
+  // phi = pi/2 - theta with theta = pi/4 * a/b: cos(phi) = sin(theta), sin(phi) = cos(theta)
+  const Vec2 cs = CosSinQuarterPi((kPi / 4) * (a / b));
+  return {b * cs.y, b * cs.x};
 }
 
 }  // namespace adaptrace
