@@ -32,7 +32,7 @@ void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool 
 
 Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
   const EffectTimer timer(pixel_timer_mask_);
-  const RandomStream pixel = PixelStream(seed_, x, y);
+  const PixelStreams pixel = sampler_.Streams(PixelStream(seed_, x, y));
   switch (settings_.aa.method) {
     case Method::kFum:
       return Fum(x, y, pixel, counts, false);
@@ -51,7 +51,7 @@ Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
 }
 
 void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids, int count,
-                           const RandomStream& pixel, PixelCounts& counts, Rgb* colours) const {
+                           const PixelStreams& pixel, PixelCounts& counts, Rgb* colours) const {
   Ray rays[kPacket];
   SurfaceHit hits[kPacket];
   bool found[kPacket];
@@ -65,7 +65,7 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
   }
 }
 
-Rgb PixelEstimator::UniformSum(int x, int y, const RandomStream& pixel, int begin, int end,
+Rgb PixelEstimator::UniformSum(int x, int y, const PixelStreams& pixel, int begin, int end,
                                PixelCounts& counts) const {
   CameraSample samples[kPacket];
   uint64_t ids[kPacket];
@@ -85,7 +85,7 @@ Rgb PixelEstimator::UniformSum(int x, int y, const RandomStream& pixel, int begi
 
 // FUM and TUM: the 4 random test rays are samples 0..3 of the uniform pattern, so a
 // refined pixel continues the sequence the uniform method would shoot.
-Rgb PixelEstimator::Fum(int x, int y, const RandomStream& pixel, PixelCounts& counts,
+Rgb PixelEstimator::Fum(int x, int y, const PixelStreams& pixel, PixelCounts& counts,
                         bool thresholded) const {
   const int max = settings_.aa.rays;
   CameraSample samples[5];
@@ -120,13 +120,13 @@ Rgb PixelEstimator::Fum(int x, int y, const RandomStream& pixel, PixelCounts& co
   return sum / static_cast<float>(drawn);
 }
 
-Rgb PixelEstimator::Sqm(int x, int y, const RandomStream& pixel, PixelCounts& counts) const {
+Rgb PixelEstimator::Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const {
   // One camera ray per SQM node; node k's path stream is kPath + k.
   struct PixelDomain {
     using Value = Rgb;
     const PixelEstimator& estimator;
     int x, y;
-    const RandomStream& pixel;
+    const PixelStreams& pixel;
     PixelCounts& counts;
     Rgb Sample(uint64_t node, Vec2 point) {
       const CameraSample sample =
@@ -141,13 +141,12 @@ Rgb PixelEstimator::Sqm(int x, int y, const RandomStream& pixel, PixelCounts& co
   } domain{*this, x, y, pixel, counts};
   const SqmSettings sqm{settings_.aa.sqm_depth, settings_.aa.sqm_reuse, settings_.aa.eps};
   SqmResult result;
-  const Rgb colour =
-      StratifiedQuadrants<PixelDomain>(domain, sqm, pixel.Child(streams::kFilm)).Estimate(&result);
+  const Rgb colour = StratifiedQuadrants<PixelDomain>(domain, sqm, pixel.film).Estimate(&result);
   CountPixel(counts, static_cast<uint32_t>(result.samples), result.refined);
   return colour;
 }
 
-Rgb PixelEstimator::AdaptiveMotion(int x, int y, const RandomStream& pixel,
+Rgb PixelEstimator::AdaptiveMotion(int x, int y, const PixelStreams& pixel,
                                    PixelCounts& counts) const {
   CameraSample samples[5];
   uint64_t ids[5];

@@ -39,13 +39,13 @@ class PixelEstimator {
   // Traces `count` camera samples in packets and shades them; path_ids name each one's
   // path stream. Writes one colour per sample.
   void Trace(const CameraSample* samples, const uint64_t* path_ids, int count,
-             const RandomStream& pixel, PixelCounts& counts, Rgb* colours) const;
+             const PixelStreams& pixel, PixelCounts& counts, Rgb* colours) const;
   // Sum of the pixel sampler's samples [begin, end).
-  Rgb UniformSum(int x, int y, const RandomStream& pixel, int begin, int end,
+  Rgb UniformSum(int x, int y, const PixelStreams& pixel, int begin, int end,
                  PixelCounts& counts) const;
-  Rgb Fum(int x, int y, const RandomStream& pixel, PixelCounts& counts, bool thresholded) const;
-  Rgb Sqm(int x, int y, const RandomStream& pixel, PixelCounts& counts) const;
-  Rgb AdaptiveMotion(int x, int y, const RandomStream& pixel, PixelCounts& counts) const;
+  Rgb Fum(int x, int y, const PixelStreams& pixel, PixelCounts& counts, bool thresholded) const;
+  Rgb Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
+  Rgb AdaptiveMotion(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
   void CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const;
 
   const Scene& scene_;

@@ -10,23 +10,30 @@ PixelSampler::PixelSampler(const RenderSettings& settings)
     : settings_(settings),
       samples_(std::max({Count(settings.aa), Count(settings.motion), Count(settings.dof)})) {}
 
-Vec2 PixelSampler::FilmOffset(int j, const RandomStream& pixel) const {
+PixelStreams PixelSampler::Streams(const RandomStream& pixel) const {
+  PixelStreams out{pixel, RandomStream(), RandomStream(), RandomStream()};
+  if (settings_.aa.method != Method::kOff) out.film = pixel.Child(streams::kFilm);
+  if (settings_.motion.method == Method::kJittered) out.time = pixel.Child(streams::kTime);
+  if (settings_.dof.method == Method::kUniform) out.lens = pixel.Child(streams::kLens);
+  return out;
+}
+
+Vec2 PixelSampler::FilmOffset(int j, const PixelStreams& pixel) const {
   const EffectSettings& aa = settings_.aa;
   switch (aa.method) {
     case Method::kUniform:
-      return pixel.Child(streams::kFilm).Uniform2D(j % aa.rays);
+      return pixel.film.Uniform2D(j % aa.rays);
     case Method::kFum:
     case Method::kTum:
-      return pixel.Child(streams::kFilm).Uniform2D(j);
+      return pixel.film.Uniform2D(j);
     case Method::kStratified:
-      return StratifiedSample(j % aa.rays, aa.rays,
-                              pixel.Child(streams::kFilm).Uniform2D(j % aa.rays));
+      return StratifiedSample(j % aa.rays, aa.rays, pixel.film.Uniform2D(j % aa.rays));
     default:
       return {0.5f, 0.5f};
   }
 }
 
-CameraSample PixelSampler::SampleAt(int x, int y, int j, const RandomStream& pixel,
+CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pixel,
                                     Vec2 offset) const {
   CameraSample sample;
   sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
@@ -35,10 +42,10 @@ CameraSample PixelSampler::SampleAt(int x, int y, int j, const RandomStream& pix
   if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
     sample.time = EvenTime(slot, motion.rays);
   } else if (motion.method == Method::kJittered) {
-    sample.time = JitteredTime(slot, motion.rays, pixel.Child(streams::kTime).Uniform(slot));
+    sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
   }
   if (settings_.dof.method == Method::kUniform)
-    sample.lens = pixel.Child(streams::kLens).Uniform2D(j % settings_.dof.rays);
+    sample.lens = pixel.lens.Uniform2D(j % settings_.dof.rays);
   return sample;
 }
 

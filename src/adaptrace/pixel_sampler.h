@@ -12,6 +12,14 @@
 
 namespace adaptrace {
 
+// A pixel's random stream and the camera-sample streams derived from it, each derived once
+// per pixel rather than once per sample (and only when an effect that is on draws from it).
+struct PixelStreams {
+  RandomStream pixel;
+  RandomStream film, time, lens;  // streams::kFilm, kTime, kLens
+  RandomStream Child(uint64_t tag) const { return pixel.Child(tag); }
+};
+
 class PixelSampler {
  public:
   explicit PixelSampler(const RenderSettings& settings);
@@ -19,15 +27,17 @@ class PixelSampler {
   // Camera rays per pixel for uniform methods.
   int samples_per_pixel() const { return samples_; }
 
-  // Camera sample j of pixel (x, y), whose random stream is `pixel`.
-  CameraSample Sample(int x, int y, int j, const RandomStream& pixel) const {
+  // The streams of the pixel whose random stream is `pixel`.
+  PixelStreams Streams(const RandomStream& pixel) const;
+  // Camera sample j of pixel (x, y).
+  CameraSample Sample(int x, int y, int j, const PixelStreams& pixel) const {
     return SampleAt(x, y, j, pixel, FilmOffset(j, pixel));
   }
   // The same with the position inside the pixel given (offset in [0,1)^2), e.g. by SQM.
-  CameraSample SampleAt(int x, int y, int j, const RandomStream& pixel, Vec2 offset) const;
+  CameraSample SampleAt(int x, int y, int j, const PixelStreams& pixel, Vec2 offset) const;
   // Where in the pixel sample j lands: the centre without antialiasing, uniformly random
   // for uniform, FUM and TUM (their samples continue one sequence), jittered for stratified.
-  Vec2 FilmOffset(int j, const RandomStream& pixel) const;
+  Vec2 FilmOffset(int j, const PixelStreams& pixel) const;
 
  private:
   static int Count(const EffectSettings& e) { return e.method == Method::kOff ? 1 : e.rays; }

@@ -95,7 +95,8 @@ class TileRenderer {
       const int count = std::min(kPacket, x1 - x_start);
       const EffectTimer timer(estimator_.PixelTimerMask());
       for (int i = 0; i < count; ++i) {
-        const RandomStream pixel = PixelStream(options_.seed, x_start + i, y);
+        const PixelStreams pixel =
+            estimator_.sampler().Streams(PixelStream(options_.seed, x_start + i, y));
         scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
                                     b.rays[i]);
         b.paths[i] = pixel.Child(streams::kPath);
