@@ -9,10 +9,7 @@ namespace adaptrace {
 
 DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
     : scene_(scene), shadows_(shadows) {
-  for (const QuadLight& light : scene.description().quad_lights) {
-    light_normals_.push_back(light.Normal());
-    light_corners_.emplace_back(light);
-  }
+  for (const QuadLight& light : scene.description().quad_lights) light_corners_.emplace_back(light);
 }
 
 namespace {
@@ -137,7 +134,7 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
   // SampleQuadLight's one by one.
   constexpr int kBlock = 8;
   const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3& light_normal = light_normals_[index];
+  const Vec3& light_normal = light_corners_[index].unit_normal;
   const bool specular = HasSpecularLobe(*sp.material);
   for (int k0 = begin; k0 < end; k0 += kBlock) {
     const int n = std::min(kBlock, end - k0);
@@ -259,7 +256,8 @@ LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoi
                                                      PixelCounts& counts) const {
   const QuadLight& light = scene_.description().quad_lights[index];
   const Vec3 to_light = target - sp.point;
-  const SampleGeometry geometry = LightSampleGeometry(to_light, sp.normal, light_normals_[index]);
+  const SampleGeometry geometry =
+      LightSampleGeometry(to_light, sp.normal, light_corners_[index].unit_normal);
   const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time,
                                                  counts, geometry.inverse_distance);
   return SampleSums(sp, light, to_light, geometry, visible, HasSpecularLobe(*sp.material));

@@ -100,8 +100,7 @@ class DirectLighting {
 
   const Scene& scene_;
   EffectSettings shadows_;
-  std::vector<Vec3> light_normals_;              // per quad light, computed once
-  std::vector<QuadLightCorners> light_corners_;  // the same
+  std::vector<QuadLightCorners> light_corners_;  // per quad light, computed once
 };
 
 // Shadow rays stop just short of the point they aim at, so they do not hit the light itself.

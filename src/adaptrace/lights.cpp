@@ -128,18 +128,19 @@ bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) 
 }  // namespace
 
 QuadLightCorners::QuadLightCorners(const QuadLight& light)
-    : corners{light.corner, light.corner + light.edge_u, light.corner + light.edge_u + light.edge_v,
-              light.corner + light.edge_v},
-      normal(Cross(light.edge_u, light.edge_v)),
+    : normal(Cross(light.edge_u, light.edge_v)),
+      unit_normal(light.Normal()),
       area(light.Area()),
       radiance(light.radiance) {
+  const Vec3 corners[4] = {light.corner, light.corner + light.edge_u,
+                           light.corner + light.edge_u + light.edge_v, light.corner + light.edge_v};
   for (int i = 0; i < 4; ++i) x[i] = corners[i].x, y[i] = corners[i].y, z[i] = corners[i].z;
 }
 
 bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n) {
-  if (Dot(p - light.corners[0], light.normal) <= 0) return false;
+  if (Dot(p - light.corner(0), light.normal) <= 0) return false;
   bool above = false;
-  for (const Vec3& corner : light.corners) above |= Dot(corner - p, n) > 0;
+  for (int i = 0; i < 4; ++i) above |= Dot(light.corner(i) - p, n) > 0;
   return above;
 }
 
@@ -161,7 +162,7 @@ Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Ve
 
 Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n) {
   // The light emits only from its front (towards edge_u x edge_v).
-  if (Dot(p - light.corners[0], light.normal) <= 0) return Rgb(0.0f);
+  if (Dot(p - light.corner(0), light.normal) <= 0) return Rgb(0.0f);
   // Lambert: E = L/2 * sum over edges of angle(v_i, v_i+1) * n . unit(v_i x v_i+1), over
   // the part of the light above the horizon (usually all of it: no clipping needed).
   float sum;
@@ -177,8 +178,8 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
   if (all_above && QuadFormFactorSum(x, y, z, n, &sum))
     return light.radiance * (0.5f * std::abs(sum));
 #endif
-  const std::array<Vec3, 4> corners = {light.corners[0] - p, light.corners[1] - p,
-                                       light.corners[2] - p, light.corners[3] - p};
+  const std::array<Vec3, 4> corners = {light.corner(0) - p, light.corner(1) - p,
+                                       light.corner(2) - p, light.corner(3) - p};
   if (Dot(corners[0], n) >= 0 && Dot(corners[1], n) >= 0 && Dot(corners[2], n) >= 0 &&
       Dot(corners[3], n) >= 0) {
     sum = PolygonFormFactorSum(corners, 4, n);

@@ -8,15 +8,16 @@
 
 namespace adaptrace {
 
-// A quad light's corners (in winding order: corner, + edge_u, + edge_u + edge_v, + edge_v)
-// and unnormalised normal, worked out once per light rather than once per shading point:
-// the closed forms below run for every point and light.
+// A quad light's corners (in winding order: corner, + edge_u, + edge_u + edge_v, + edge_v),
+// normal and area, worked out once per light rather than once per shading point: the
+// closed forms below and the light samples run for every point and light.
 struct QuadLightCorners {
   explicit QuadLightCorners(const QuadLight& light);
+  Vec3 corner(int i) const { return {x[i], y[i], z[i]}; }
 
-  std::array<Vec3, 4> corners;
-  alignas(16) std::array<float, 4> x, y, z;  // the same, one coordinate per array (SSE)
+  alignas(16) std::array<float, 4> x, y, z;  // one coordinate per array, for SSE
   Vec3 normal;                               // edge_u x edge_v
+  Vec3 unit_normal;                          // the same, normalised
   float area;
   Rgb radiance;
 };

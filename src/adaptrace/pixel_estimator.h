@@ -30,6 +30,9 @@ class PixelEstimator {
   // Whether pixels must go one by one (adaptive or several samples per pixel); otherwise
   // one camera ray per pixel, which the renderer traces in packets across pixels.
   bool OneRayPerPixel() const { return one_ray_per_pixel_; }
+  // Counts a pixel's camera rays, as aa, motion and dof points (refined only for the
+  // adaptive ones).
+  void CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const;
   // EffectTimer mask of the pixel effects (aa, motion, dof) that are on.
   uint32_t PixelTimerMask() const { return pixel_timer_mask_; }
   const Integrator& integrator() const { return integrator_; }
@@ -46,7 +49,6 @@ class PixelEstimator {
   Rgb Fum(int x, int y, const PixelStreams& pixel, PixelCounts& counts, bool thresholded) const;
   Rgb Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
   Rgb AdaptiveMotion(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
-  void CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const;
 
   const Scene& scene_;
   RenderSettings settings_;

@@ -105,9 +105,7 @@ class TileRenderer {
       b.counts.fill(PixelCounts{});
       for (int i = 0; i < count; ++i) {
         PixelCounts& counts = b.counts[i];
-        counts.rays.camera = 1;
-        for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
-          counts.effect(e).AddPoint(1, false);
+        estimator_.CountPixel(counts, 1, false);
         const Rgb colour = estimator_.integrator().Shade(
             b.rays[i], b.found[i] ? &b.hits[i] : nullptr, {}, b.paths[i], counts);
         film.Set(x_start + i, y, colour, counts);
