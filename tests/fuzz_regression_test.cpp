@@ -147,6 +147,14 @@ TEST(FuzzFinding, PlyElementCountBeyondTheFileIsRefused) {
       << message;
 }
 
+TEST(FuzzFinding, PlyNegativeListCountIsRefused) {
+  // A vertex line ending "999...9-0.00": assimp read the list count -0 as 4294967295 and
+  // reserved 32 GiB for it (fatal under AddressSanitizer, std::bad_alloc otherwise).
+  const std::string message = ReplayFile("fuzz_mesh_ply", "list-in-vertex-element-huge-count.ply");
+  EXPECT_TRUE(Contains(message, "line 26: is not a valid PLY file: a list of element \"vertex\""))
+      << message;
+}
+
 TEST(FuzzFinding, PlyElementDeclaredTwiceIsRefused) {
   // assimp sized the vertex array by one "element vertex" line and filled it by the other:
   // a heap buffer overflow (found by replaying the fuzzer's corpus under valgrind).
