@@ -325,22 +325,44 @@ bool Accelerator::Occluded(const Ray& ray) const {
 }
 
 namespace {
-void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
+void FillPacketRays(const Ray* rays, int count, int* valid, RTCRay8* packet) {
   for (int i = 0; i < Accelerator::kPacketSize; ++i) {
     valid[i] = i < count ? -1 : 0;
     const Ray& r = rays[i < count ? i : 0];
-    packet->ray.org_x[i] = r.origin.x, packet->ray.org_y[i] = r.origin.y;
-    packet->ray.org_z[i] = r.origin.z;
-    packet->ray.dir_x[i] = r.direction.x, packet->ray.dir_y[i] = r.direction.y;
-    packet->ray.dir_z[i] = r.direction.z;
-    packet->ray.tnear[i] = r.tmin, packet->ray.tfar[i] = r.tmax, packet->ray.time[i] = r.time;
-    packet->ray.mask[i] = 0xffffffffu, packet->ray.id[i] = static_cast<unsigned>(i);
-    packet->ray.flags[i] = 0;
+    packet->org_x[i] = r.origin.x, packet->org_y[i] = r.origin.y, packet->org_z[i] = r.origin.z;
+    packet->dir_x[i] = r.direction.x, packet->dir_y[i] = r.direction.y;
+    packet->dir_z[i] = r.direction.z;
+    packet->tnear[i] = r.tmin, packet->tfar[i] = r.tmax, packet->time[i] = r.time;
+    packet->mask[i] = 0xffffffffu, packet->id[i] = static_cast<unsigned>(i);
+    packet->flags[i] = 0;
+  }
+}
+
+void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
+  FillPacketRays(rays, count, valid, &packet->ray);
+  for (int i = 0; i < Accelerator::kPacketSize; ++i) {
     packet->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     packet->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
   }
 }
+
+// Occlusion of a packet; writes occluded[i] for i < count.
+void TraceOccludedPacket(RTCScene scene, const Ray* rays, int count, bool* occluded) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(32) int valid[Accelerator::kPacketSize];
+  alignas(32) RTCRay8 packet;
+  FillPacketRays(rays, count, valid, &packet);
+  rtcOccluded8(valid, scene, &context, &packet);
+  for (int i = 0; i < count; ++i) occluded[i] = packet.tfar[i] < 0;  // -inf on a hit
+}
 }  // namespace
+
+void Accelerator::OccludedPacket(const Ray* rays, int count, bool* occluded) const {
+  if (t_ray_log) [[unlikely]]
+    t_ray_log->occlusion_packets.emplace_back(rays, rays + count);
+  TraceOccludedPacket(impl_->rtc_scene, rays, count, occluded);
+}
 
 void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const {
   if (t_ray_log) [[unlikely]]
@@ -377,6 +399,7 @@ int Accelerator::IntersectPacketRaw(const Ray* rays, int count) const {
 size_t Accelerator::RayLog::size() const {
   size_t n = closest.size() + occlusion.size();
   for (const auto& packet : packets) n += packet.size();
+  for (const auto& packet : occlusion_packets) n += packet.size();
   return n;
 }
 
@@ -397,6 +420,17 @@ size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end, bool sin
   for (size_t i = c0; i < c1; ++i) hits += IntersectRaw(log.closest[i]);
   const auto [o0, o1] = part(log.occlusion.size());
   for (size_t i = o0; i < o1; ++i) hits += OccludedRaw(log.occlusion[i]);
+  const auto [s0, s1] = part(log.occlusion_packets.size());
+  for (size_t i = s0; i < s1; ++i) {
+    const std::vector<Ray>& packet = log.occlusion_packets[i];
+    if (single_rays) {
+      for (const Ray& ray : packet) hits += OccludedRaw(ray);
+      continue;
+    }
+    bool occluded[kPacketSize];
+    TraceOccludedPacket(impl_->rtc_scene, packet.data(), static_cast<int>(packet.size()), occluded);
+    hits += static_cast<size_t>(std::count(occluded, occluded + packet.size(), true));
+  }
   return hits;
 }
 

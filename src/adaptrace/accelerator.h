@@ -28,6 +28,9 @@ class Accelerator {
   bool Occluded(const Ray& ray) const;
   // Closest hits of `count` <= kPacketSize coherent rays; found[i] says whether ray i hit.
   void IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const;
+  // Occlusion of `count` <= kPacketSize shadow rays at once (Embree's 8-wide packets):
+  // occluded[i] is what Occluded(rays[i]) says.
+  void OccludedPacket(const Ray* rays, int count, bool* occluded) const;
 
   // Raw throughput probes for the benchmarks: trace without building a SurfaceHit.
   bool IntersectRaw(const Ray& ray) const;
@@ -37,9 +40,10 @@ class Accelerator {
   // Benchmark support: while a log is set on a thread, every query that thread makes is
   // appended to it, so the same rays can be traced again with no shading at all.
   struct RayLog {
-    std::vector<std::vector<Ray>> packets;  // coherent closest-hit queries
-    std::vector<Ray> closest;               // single closest-hit queries
-    std::vector<Ray> occlusion;             // shadow rays
+    std::vector<std::vector<Ray>> packets;            // coherent closest-hit queries
+    std::vector<Ray> closest;                         // single closest-hit queries
+    std::vector<Ray> occlusion;                       // shadow rays
+    std::vector<std::vector<Ray>> occlusion_packets;  // shadow rays traced as packets
     size_t size() const;
   };
   static void SetThreadRayLog(RayLog* log);

@@ -59,6 +59,14 @@ inline LightSampleSums SampleSums(const ShadingPoint& sp, const QuadLight& light
         light.radiance * geometry.weight;
   return sums;
 }
+
+// QuadLightRadiance once the unoccluded irradiance is known (and some sample was visible).
+inline Rgb QuadLightRadianceFrom(const ShadingPoint& sp, const QuadLightCorners& light,
+                                 const Rgb& irradiance, const LightSampleSums& sums) {
+  const float visible_fraction = sums.visible_weight / sums.total_weight;
+  const Rgb diffuse = sp.material->diffuse / kPi * irradiance * visible_fraction;
+  return diffuse + sums.specular * (light.area / sums.count);
+}
 }  // namespace
 
 Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
@@ -70,6 +78,107 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
     radiance += EstimateQuadLight(i, sp, path, counts);
   }
   return radiance;
+}
+
+void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
+                                    const RandomStream* paths, PixelCounts* const* counts,
+                                    Rgb* direct) const {
+  if (shadows_.method != Method::kOff) {  // sampling methods: their own blocks per point
+    for (int i = 0; i < count; ++i)
+      if (active[i]) direct[i] = Estimate(sp[i], paths[i], *counts[i]);
+    return;
+  }
+  for (int i = 0; i < count; ++i)
+    if (active[i]) direct[i] = PointLights(sp[i], *counts[i]);
+  for (int light = 0; light < static_cast<int>(light_corners_.size()); ++light)
+    HardShadowPacket(light, sp, active, count, paths, counts, direct);
+}
+
+void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const bool* active,
+                                      int count, const RandomStream* paths,
+                                      PixelCounts* const* counts, Rgb* direct) const {
+  constexpr int kLanes = Accelerator::kPacketSize;
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const QuadLightCorners& corners = light_corners_[index];
+  const Vec3 target = QuadLightPoint(light, 0.5f, 0.5f);
+  const float target_scale = MaxAbsComponent(target);
+  // The points as coordinate arrays; lanes past `count` repeat the last point.
+  alignas(32) float px[kLanes], py[kLanes], pz[kLanes], nx[kLanes], ny[kLanes], nz[kLanes];
+  for (int i = 0; i < kLanes; ++i) {
+    const ShadingPoint& p = sp[std::min(i, count - 1)];
+    px[i] = p.point.x, py[i] = p.point.y, pz[i] = p.point.z;
+    nx[i] = p.normal.x, ny[i] = p.normal.y, nz[i] = p.normal.z;
+  }
+  // QuadLightReaches and SampleQuadLightPoint's geometry of the centre, lane by lane in the
+  // scalar code's operation order (the compiler vectorises these loops).
+  alignas(32) float inverse_distance[kLanes], weight[kLanes];
+  alignas(32) int reaches[kLanes];
+  const Vec3& ln = corners.unit_normal;
+  for (int i = 0; i < kLanes; ++i) {
+    const float front = (px[i] - corners.x[0]) * corners.normal.x +
+                        (py[i] - corners.y[0]) * corners.normal.y +
+                        (pz[i] - corners.z[0]) * corners.normal.z;
+    int above = 0;
+    for (int c = 0; c < 4; ++c)
+      above |= (corners.x[c] - px[i]) * nx[i] + (corners.y[c] - py[i]) * ny[i] +
+                   (corners.z[c] - pz[i]) * nz[i] >
+               0;
+    reaches[i] = front > 0 && above;
+    const float dx = target.x - px[i], dy = target.y - py[i], dz = target.z - pz[i];
+    const float inverse = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float cos_theta = std::max(0.0f, nx[i] * dx + ny[i] * dy + nz[i] * dz) * inverse;
+    const float cos_light = std::max(0.0f, -(ln.x * dx + ln.y * dy + ln.z * dz)) * inverse;
+    inverse_distance[i] = inverse;
+    weight[i] = cos_theta * cos_light * (inverse * inverse);
+  }
+  // Shadow rays of the lanes whose centre is above the horizon, as one packet.
+  Ray rays[kLanes];
+  int lane_of_ray[kLanes];
+  int ray_count = 0;
+  for (int i = 0; i < count; ++i) {
+    if (!active[i] || !reaches[i]) continue;
+    if (!(weight[i] > 0)) {  // the centre is below the horizon: the scalar fallback
+      direct[i] += EstimateQuadLight(index, sp[i], paths[i], *counts[i]);
+      continue;
+    }
+    Ray& shadow = rays[ray_count];
+    shadow.origin = sp[i].origin;
+    shadow.direction = target - sp[i].origin;
+    // As in Visible().
+    const float gap = kRayOffsetPerScale * target_scale * inverse_distance[i];
+    shadow.tmax = std::min(kShadowRayEnd, 1.0f - gap);
+    shadow.time = sp[i].time;
+    lane_of_ray[ray_count++] = i;
+    ++counts[i]->rays.shadow;
+    counts[i]->effect(Effect::kShadows).AddPoint(1, false);
+  }
+  if (ray_count == 0) return;
+  bool occluded[kLanes];
+  scene_.accelerator().OccludedPacket(rays, ray_count, occluded);
+  // The lit lanes' irradiance, together.
+  alignas(32) float lx[kLanes], ly[kLanes], lz[kLanes], lnx[kLanes], lny[kLanes], lnz[kLanes];
+  int lit[kLanes];
+  int lit_count = 0;
+  for (int k = 0; k < ray_count; ++k) {
+    const int i = lane_of_ray[k];
+    if (occluded[k]) {
+      direct[i] += Rgb(0.0f);  // what EstimateQuadLight returns (keeps -0 as the scalar path)
+      continue;
+    }
+    lx[lit_count] = px[i], ly[lit_count] = py[i], lz[lit_count] = pz[i];
+    lnx[lit_count] = nx[i], lny[lit_count] = ny[i], lnz[lit_count] = nz[i];
+    lit[lit_count++] = i;
+  }
+  Rgb irradiance[kLanes];
+  QuadLightIrradiancePacket(corners, lit_count, lx, ly, lz, lnx, lny, lnz, irradiance);
+  for (int k = 0; k < lit_count; ++k) {
+    const int i = lit[k];
+    const Vec3 to_light = target - sp[i].point;
+    const SampleGeometry geometry{inverse_distance[i], weight[i]};
+    const LightSampleSums sums =
+        SampleSums(sp[i], light, to_light, geometry, true, HasSpecularLobe(*sp[i].material));
+    direct[i] += QuadLightRadianceFrom(sp[i], corners, irradiance[k], sums);
+  }
 }
 
 Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) const {
@@ -267,10 +376,7 @@ Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,
                                       const LightSampleSums& sums) const {
   if (sums.count <= 0 || sums.visible_weight <= 0) return Rgb(0.0f);
   const QuadLightCorners& light = light_corners_[index];
-  const float visible_fraction = sums.visible_weight / sums.total_weight;
-  const Rgb diffuse = sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal) *
-                      visible_fraction;
-  return diffuse + sums.specular * (light.area / sums.count);
+  return QuadLightRadianceFrom(sp, light, QuadLightIrradiance(light, sp.point, sp.normal), sums);
 }
 
 }  // namespace adaptrace

@@ -25,6 +25,7 @@
 //   SQM      one ray per light quadrant, recursing into quadrants whose contribution
 //            differs from the mean by > eps, to sqm_depth levels
 
+#include <adaptrace/accelerator.h>
 #include <adaptrace/lights.h>
 #include <adaptrace/ray_counts.h>
 #include <adaptrace/render_settings.h>
@@ -66,6 +67,12 @@ class DirectLighting {
   DirectLighting(const Scene& scene, const EffectSettings& shadows);
 
   Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
+  // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
+  // active[i], bit for bit and count for count what Estimate gives lane by lane. With hard
+  // shadows the points go through the light's closed forms together (SSE lanes) and their
+  // shadow rays to Embree as one packet per light.
+  void EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
+                      const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
   // One shadow sample of quad light `light` at light parameters (s, t); traces a shadow ray
   // unless `assume_visible`. Public for the tests and the adaptive methods.
@@ -97,6 +104,9 @@ class DirectLighting {
                                PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
+  // The hard method's EstimateQuadLight at the active points of a packet, added to direct.
+  void HardShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,
+                        const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
   const Scene& scene_;
   EffectSettings shadows_;

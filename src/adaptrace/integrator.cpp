@@ -29,7 +29,10 @@ Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& r
 
 Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
                       const RandomStream& random, PixelCounts& counts) const {
-  const Rgb radiance = ShadeSurface(ray, hit, state, random, counts);
+  return Finite(ShadeSurface(ray, hit, state, random, counts), counts);
+}
+
+Rgb Integrator::Finite(const Rgb& radiance, PixelCounts& counts) {
   if (IsFinite(radiance)) [[likely]]
     return radiance;
   // Never let a NaN or infinity reach the image: count it (stats) and stop it here.
@@ -38,34 +41,88 @@ Rgb Integrator::Shade(const Ray& ray, const SurfaceHit* hit, const PathState& st
   return Rgb(0.0f);
 }
 
-Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
-                             const RandomStream& random, PixelCounts& counts) const {
+bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance,
+                              ShadingPoint* sp, Vec3* face_normal) const {
   const SceneDescription& scene = scene_.description();
-  if (!hit) return scene.background;
-
+  if (!hit) {
+    *radiance = scene.background;
+    return false;
+  }
+  // Everything in locals, stored once at the end: through the output pointers (which
+  // might alias the hit) the compiler reloaded values it had just stored, and stalled.
   const Vec3 wo = Normalize(-ray.direction);
+  const Vec3 geometric_normal = hit->geometric_normal;
+  const float facing = Dot(geometric_normal, wo);
   if (hit->light >= 0) {  // looking at an area light: its radiance, from the front only
-    return Dot(hit->geometric_normal, wo) > 0 ? scene.quad_lights[hit->light].radiance : Rgb(0.0f);
+    *radiance = facing > 0 ? scene.quad_lights[hit->light].radiance : Rgb(0.0f);
+    return false;
   }
   // Surfaces are two-sided: shade with the normals turned towards the viewer.
-  const Vec3 face_normal =
-      Dot(hit->geometric_normal, wo) >= 0 ? hit->geometric_normal : -hit->geometric_normal;
+  const Vec3 face = facing >= 0 ? geometric_normal : -geometric_normal;
   Vec3 n = hit->shading_normal;
-  if (Dot(n, face_normal) < 0) n = -n;
-
+  if (Dot(n, face) < 0) n = -n;
   const Material& m = scene_.material(hit->material);
-  const ShadingPoint sp{hit->point, n,  OffsetRayOrigin(*hit, face_normal, face_normal),
-                        wo,         &m, ray.time};
-  Rgb radiance = m.emission + m.diffuse * scene.ambient;
-  radiance += direct_.Estimate(sp, random, counts);
+  const Vec3 origin = OffsetRayOrigin(*hit, face, face);
+  const Rgb emitted = m.emission + m.diffuse * scene.ambient;
+  const Vec3 point = hit->point;
 
-  if (state.depth >= scene.max_depth) return radiance;
+  sp->point = point;
+  sp->normal = n;
+  sp->origin = origin;
+  sp->wo = wo;
+  sp->material = &m;
+  sp->time = ray.time;
+  *face_normal = face;
+  *radiance = emitted;
+  return true;
+}
+
+Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
+                             const RandomStream& random, PixelCounts& counts) const {
+  Rgb radiance;
+  ShadingPoint sp;
+  Vec3 face_normal;
+  if (!BeginSurface(ray, hit, &radiance, &sp, &face_normal)) return radiance;
+  radiance += direct_.Estimate(sp, random, counts);
+  AddIndirect(ray, *hit, sp, face_normal, state, random, counts, radiance);
+  return radiance;
+}
+
+void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
+                             const RandomStream* paths, PixelCounts* const* counts,
+                             Rgb* colours) const {
+  constexpr int kLanes = Accelerator::kPacketSize;
+  assert(count <= kLanes);
+  ShadingPoint sp[kLanes];
+  Vec3 face_normal[kLanes];
+  bool surface[kLanes];
+  bool any_surface = false;
+  for (int i = 0; i < count; ++i) {
+    surface[i] = BeginSurface(rays[i], hits[i], &colours[i], &sp[i], &face_normal[i]);
+    any_surface |= surface[i];
+  }
+  if (any_surface) {
+    Rgb direct[kLanes];
+    direct_.EstimatePacket(sp, surface, count, paths, counts, direct);
+    for (int i = 0; i < count; ++i) {
+      if (!surface[i]) continue;
+      colours[i] += direct[i];
+      AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], {}, paths[i], *counts[i], colours[i]);
+    }
+  }
+  for (int i = 0; i < count; ++i) colours[i] = Finite(colours[i], *counts[i]);
+}
+
+void Integrator::AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
+                             const Vec3& face_normal, const PathState& state,
+                             const RandomStream& random, PixelCounts& counts, Rgb& radiance) const {
+  if (state.depth >= scene_.description().max_depth) return;
+  const Material& m = *sp.material;
   if (MaxComponent(m.transmissive) > 0) {
-    radiance += Dielectric(ray, *hit, sp, state, random, counts);
+    radiance += Dielectric(ray, hit, sp, state, random, counts);
   } else if (IsMirror(m)) {
     radiance += Reflection(ray, sp, face_normal, state, random, counts);
   }
-  return radiance;
 }
 
 Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

@@ -7,6 +7,7 @@
 // into N rays at the first glossy surface of a path only; deeper glossy bounces follow one
 // lobe sample each, so cost stays N x (shadow rays) rather than growing as N^depth.
 
+#include <adaptrace/accelerator.h>
 #include <adaptrace/direct_lighting.h>
 #include <adaptrace/random.h>
 #include <adaptrace/ray.h>
@@ -35,11 +36,28 @@ class Integrator {
   Rgb Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
             const RandomStream& random, PixelCounts& counts) const;
 
+  // Shade() for up to Accelerator::kPacketSize camera rays (depth 0) at once: colours[i]
+  // for ray i, its path stream paths[i], its counts *counts[i] (lanes may share one). The
+  // same bits and counts as Shade lane by lane; direct light is estimated for the packet
+  // together (DirectLighting::EstimatePacket).
+  void ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
+                   const RandomStream* paths, PixelCounts* const* counts, Rgb* colours) const;
+
   const RenderSettings& settings() const { return settings_; }
 
  private:
   Rgb ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
                    const RandomStream& random, PixelCounts& counts) const;
+  // What a ray sees before direct light: false with the final radiance when it escaped or
+  // met a light; true with emission + ambient and the shading point for a surface.
+  bool BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance, ShadingPoint* sp,
+                    Vec3* face_normal) const;
+  // Adds reflection or refraction leaving the surface, once direct light is done.
+  void AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
+                   const Vec3& face_normal, const PathState& state, const RandomStream& random,
+                   PixelCounts& counts, Rgb& radiance) const;
+  // The radiance, or black (counted) where it is not finite.
+  static Rgb Finite(const Rgb& radiance, PixelCounts& counts);
   Rgb Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
   Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

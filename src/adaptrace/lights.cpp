@@ -67,35 +67,25 @@ inline __m128 Reciprocal(__m128 a) {
   return _mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(2.0f), _mm_mul_ps(a, r)));
 }
 
-// The same for exactly four vertices with one edge per SSE lane: this runs once per
-// shading point and quad light, and scalar square roots and divisions dominated shading.
-// atan2(|a x b|, a . b) is the angle between a and b whatever their lengths, and
-// (a x b) / |a x b| the unit normal of their plane, so the vertices need no normalising.
-// Returns false (and leaves `sum`) for a vertex nearer than 1e-4 or farther than 1e8,
-// where |a|^2 |b|^2 sin^2 would underflow or overflow a float.
-bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) {
-  const __m128 length2 =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
-  const __m128 in_range = _mm_and_ps(_mm_cmplt_ps(length2, _mm_set1_ps(1e16f)),
-                                     _mm_cmpgt_ps(length2, _mm_set1_ps(1e-8f)));
-  if (_mm_movemask_ps(in_range) != 0xf) return false;
-  // The next vertex of each edge: lanes rotated by one.
-  const __m128 xn = _mm_shuffle_ps(x, x, _MM_SHUFFLE(0, 3, 2, 1));
-  const __m128 yn = _mm_shuffle_ps(y, y, _MM_SHUFFLE(0, 3, 2, 1));
-  const __m128 zn = _mm_shuffle_ps(z, z, _MM_SHUFFLE(0, 3, 2, 1));
-  const __m128 cx = _mm_sub_ps(_mm_mul_ps(y, zn), _mm_mul_ps(z, yn));
-  const __m128 cy = _mm_sub_ps(_mm_mul_ps(z, xn), _mm_mul_ps(x, zn));
-  const __m128 cz = _mm_sub_ps(_mm_mul_ps(x, yn), _mm_mul_ps(y, xn));
+// Lambert's term for four edges a -> b at once, one edge per lane: angle(a, b) times
+// n . (a x b) / |a x b|, zero for a degenerate edge. a and b are vertices relative to the
+// shading point, a2 and b2 their squared lengths. atan2(|a x b|, a . b) is the angle between
+// a and b whatever their lengths, and (a x b) / |a x b| the unit normal of their plane, so
+// the vertices need no normalising. One function for both layouts below (edges of one point
+// across lanes, or one edge of four points), so they give the same bits.
+inline __m128 EdgeTerms(__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz, __m128 a2,
+                        __m128 b2, __m128 nx, __m128 ny, __m128 nz) {
+  const __m128 cx = _mm_sub_ps(_mm_mul_ps(ay, bz), _mm_mul_ps(az, by));
+  const __m128 cy = _mm_sub_ps(_mm_mul_ps(az, bx), _mm_mul_ps(ax, bz));
+  const __m128 cz = _mm_sub_ps(_mm_mul_ps(ax, by), _mm_mul_ps(ay, bx));
   const __m128 cross2 =
       _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, cx), _mm_mul_ps(cy, cy)), _mm_mul_ps(cz, cz));
   // Skip degenerate edges (sin^2 of their angle below 1e-24), relative to |a|^2 |b|^2.
-  const __m128 scale2 =
-      _mm_mul_ps(length2, _mm_shuffle_ps(length2, length2, _MM_SHUFFLE(0, 3, 2, 1)));
-  const __m128 valid = _mm_cmpgt_ps(cross2, _mm_mul_ps(scale2, _mm_set1_ps(1e-24f)));
+  const __m128 valid = _mm_cmpgt_ps(cross2, _mm_mul_ps(_mm_mul_ps(a2, b2), _mm_set1_ps(1e-24f)));
   const __m128 inv_cross = ReciprocalSqrt(_mm_max_ps(cross2, _mm_set1_ps(1e-37f)));
   const __m128 sin_scaled = _mm_mul_ps(cross2, inv_cross);  // |a||b| sin
   const __m128 cos_scaled =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, xn), _mm_mul_ps(y, yn)), _mm_mul_ps(z, zn));
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
   // atan2(sin, cos) as in FastAtan2NonNegativeY, with selects instead of branches.
   const __m128 abs_cos = _mm_andnot_ps(_mm_set1_ps(-0.0f), cos_scaled);
   const __m128 ratio =
@@ -115,13 +105,65 @@ bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) 
   angle = select(_mm_cmplt_ps(cos_scaled, _mm_setzero_ps()), _mm_sub_ps(_mm_set1_ps(kPi), angle),
                  angle);
   const __m128 projected =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, _mm_set1_ps(n.x)), _mm_mul_ps(cy, _mm_set1_ps(n.y))),
-                 _mm_mul_ps(cz, _mm_set1_ps(n.z)));
-  const __m128 term = _mm_and_ps(valid, _mm_mul_ps(_mm_mul_ps(angle, projected), inv_cross));
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, nx), _mm_mul_ps(cy, ny)), _mm_mul_ps(cz, nz));
+  return _mm_and_ps(valid, _mm_mul_ps(_mm_mul_ps(angle, projected), inv_cross));
+}
+
+inline __m128 LengthSquared(__m128 x, __m128 y, __m128 z) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
+}
+
+// Vertices nearer than 1e-4 or farther than 1e8, where |a|^2 |b|^2 sin^2 would underflow or
+// overflow a float, are left to the scalar formula.
+inline __m128 InRange(__m128 length2) {
+  return _mm_and_ps(_mm_cmplt_ps(length2, _mm_set1_ps(1e16f)),
+                    _mm_cmpgt_ps(length2, _mm_set1_ps(1e-8f)));
+}
+
+// The sum for exactly four vertices with one edge per SSE lane: this runs once per shading
+// point and quad light, and scalar square roots and divisions dominated shading. Returns
+// false (and leaves `sum`) for a vertex out of range.
+bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) {
+  const __m128 length2 = LengthSquared(x, y, z);
+  if (_mm_movemask_ps(InRange(length2)) != 0xf) return false;
+  // The next vertex of each edge: lanes rotated by one.
+  const auto next = [](__m128 v) { return _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 3, 2, 1)); };
+  const __m128 term = EdgeTerms(x, y, z, next(x), next(y), next(z), length2, next(length2),
+                                _mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
   alignas(16) float lanes[4];
   _mm_store_ps(lanes, term);
   *sum = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
   return true;
+}
+
+// n . v per lane, summed in Dot's order.
+inline __m128 DotLanes(__m128 x, __m128 y, __m128 z, __m128 nx, __m128 ny, __m128 nz) {
+  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, nx), _mm_mul_ps(y, ny)), _mm_mul_ps(z, nz));
+}
+
+// QuadLightIrradiance's fast case at four points, one per lane: the light's four vertices
+// relative to each point, edge by edge. Returns the mask of lanes it could do (the light in
+// front of and wholly above the point, vertices in range); the sums of the others are
+// undefined.
+int QuadFormFactorSums4(const QuadLightCorners& light, __m128 px, __m128 py, __m128 pz, __m128 nx,
+                        __m128 ny, __m128 nz, __m128* sum) {
+  __m128 x[4], y[4], z[4], length2[4];
+  __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+  for (int c = 0; c < 4; ++c) {
+    x[c] = _mm_sub_ps(_mm_set1_ps(light.x[c]), px);
+    y[c] = _mm_sub_ps(_mm_set1_ps(light.y[c]), py);
+    z[c] = _mm_sub_ps(_mm_set1_ps(light.z[c]), pz);
+    length2[c] = LengthSquared(x[c], y[c], z[c]);
+    const __m128 height = DotLanes(x[c], y[c], z[c], nx, ny, nz);
+    ok = _mm_and_ps(ok, _mm_and_ps(InRange(length2[c]), _mm_cmpge_ps(height, _mm_setzero_ps())));
+  }
+  __m128 terms[4];
+  for (int c = 0; c < 4; ++c) {
+    const int d = (c + 1) % 4;
+    terms[c] = EdgeTerms(x[c], y[c], z[c], x[d], y[d], z[d], length2[c], length2[d], nx, ny, nz);
+  }
+  *sum = _mm_add_ps(_mm_add_ps(terms[0], terms[1]), _mm_add_ps(terms[2], terms[3]));
+  return _mm_movemask_ps(ok);
 }
 #endif
 
@@ -170,10 +212,7 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
   const __m128 x = _mm_sub_ps(_mm_load_ps(light.x.data()), _mm_set1_ps(p.x));
   const __m128 y = _mm_sub_ps(_mm_load_ps(light.y.data()), _mm_set1_ps(p.y));
   const __m128 z = _mm_sub_ps(_mm_load_ps(light.z.data()), _mm_set1_ps(p.z));
-  // n . corner per lane, summed in Dot's order.
-  const __m128 height =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(n.x)), _mm_mul_ps(y, _mm_set1_ps(n.y))),
-                 _mm_mul_ps(z, _mm_set1_ps(n.z)));
+  const __m128 height = DotLanes(x, y, z, _mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
   const bool all_above = _mm_movemask_ps(_mm_cmpge_ps(height, _mm_setzero_ps())) == 0xf;
   if (all_above && QuadFormFactorSum(x, y, z, n, &sum))
     return light.radiance * (0.5f * std::abs(sum));
@@ -191,6 +230,37 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
   }
   // The corner order winds clockwise seen from the lit side, which makes the sum negative.
   return light.radiance * (0.5f * std::abs(sum));
+}
+
+void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
+                               const float* py, const float* pz, const float* nx, const float* ny,
+                               const float* nz, Rgb* irradiance) {
+  int i0 = 0;
+#if defined(__SSE2__)
+  for (; i0 + 4 <= count; i0 += 4) {
+    const __m128 x = _mm_loadu_ps(px + i0), y = _mm_loadu_ps(py + i0), z = _mm_loadu_ps(pz + i0);
+    // In front of the light, in Dot(p - corner, normal)'s order.
+    const __m128 front =
+        DotLanes(_mm_sub_ps(x, _mm_set1_ps(light.x[0])), _mm_sub_ps(y, _mm_set1_ps(light.y[0])),
+                 _mm_sub_ps(z, _mm_set1_ps(light.z[0])), _mm_set1_ps(light.normal.x),
+                 _mm_set1_ps(light.normal.y), _mm_set1_ps(light.normal.z));
+    __m128 sums;
+    const int done = QuadFormFactorSums4(light, x, y, z, _mm_loadu_ps(nx + i0),
+                                         _mm_loadu_ps(ny + i0), _mm_loadu_ps(nz + i0), &sums) &
+                     _mm_movemask_ps(_mm_cmpgt_ps(front, _mm_setzero_ps()));
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, sums);
+    for (int k = 0; k < 4; ++k) {
+      const int i = i0 + k;
+      irradiance[i] = done & (1 << k) ? light.radiance * (0.5f * std::abs(lanes[k]))
+                                      : QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]),
+                                                            Vec3(nx[i], ny[i], nz[i]));
+    }
+  }
+#endif
+  for (int i = i0; i < count; ++i)
+    irradiance[i] =
+        QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]), Vec3(nx[i], ny[i], nz[i]));
 }
 
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {

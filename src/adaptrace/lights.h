@@ -27,6 +27,11 @@ struct QuadLightCorners {
 // sees only the light's back.
 Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
+// The same at `count` points given as coordinate arrays (p = (px, py, pz), n likewise),
+// four at a time across SSE lanes: bit for bit what QuadLightIrradiance gives each point.
+void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
+                               const float* py, const float* pz, const float* nx, const float* ny,
+                               const float* nz, Rgb* irradiance);
 
 // Whether any of the light can shine on p: p is in front of it and some corner is above
 // p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.

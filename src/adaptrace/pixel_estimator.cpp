@@ -55,13 +55,20 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
   Ray rays[kPacket];
   SurfaceHit hits[kPacket];
   bool found[kPacket];
+  const SurfaceHit* hit_of[kPacket];
+  RandomStream paths[kPacket];
+  PixelCounts* const lane_counts[kPacket] = {&counts, &counts, &counts, &counts,
+                                             &counts, &counts, &counts, &counts};
+  static_assert(kPacket == 8);
   for (int j0 = 0; j0 < count; j0 += kPacket) {
     const int n = std::min(kPacket, count - j0);
     for (int i = 0; i < n; ++i) scene_.camera().GenerateRay(samples[j0 + i], rays[i]);
     scene_.accelerator().IntersectPacket(rays, n, hits, found);
-    for (int i = 0; i < n; ++i)
-      colours[j0 + i] = integrator_.Shade(rays[i], found[i] ? &hits[i] : nullptr, {},
-                                          pixel.Child(path_ids[j0 + i]), counts);
+    for (int i = 0; i < n; ++i) {
+      hit_of[i] = found[i] ? &hits[i] : nullptr;
+      paths[i] = pixel.Child(path_ids[j0 + i]);
+    }
+    integrator_.ShadePacket(rays, hit_of, n, paths, lane_counts, colours + j0);
   }
 }
 

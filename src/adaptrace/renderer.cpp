@@ -103,13 +103,19 @@ class TileRenderer {
       }
       scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
       b.counts.fill(PixelCounts{});
+      const SurfaceHit* hits[kPacket];
+      PixelCounts* counts[kPacket];
       for (int i = 0; i < count; ++i) {
-        PixelCounts& counts = b.counts[i];
-        estimator_.CountPixel(counts, 1, false);
-        const Rgb colour = estimator_.integrator().Shade(
-            b.rays[i], b.found[i] ? &b.hits[i] : nullptr, {}, b.paths[i], counts);
-        film.Set(x_start + i, y, colour, counts);
-        totals += counts;
+        hits[i] = b.found[i] ? &b.hits[i] : nullptr;
+        counts[i] = &b.counts[i];
+        estimator_.CountPixel(b.counts[i], 1, false);
+      }
+      Rgb colours[kPacket];
+      estimator_.integrator().ShadePacket(b.rays.data(), hits, count, b.paths.data(), counts,
+                                          colours);
+      for (int i = 0; i < count; ++i) {
+        film.Set(x_start + i, y, colours[i], b.counts[i]);
+        totals += b.counts[i];
       }
     }
   }
