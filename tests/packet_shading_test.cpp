@@ -1,0 +1,186 @@
+// Packet shading (Integrator::ShadePacket, DirectLighting::EstimatePacket,
+// QuadLightIrradiancePacket, Accelerator::OccludedPacket) must give what the one-at-a-time
+// code gives, bit for bit and count for count: the renderer uses the packets for camera rays,
+// and the tests of everything else rest on the scalar code.
+
+#include <adaptrace/builtin_scenes.h>
+#include <adaptrace/integrator.h>
+#include <adaptrace/lights.h>
+#include <adaptrace/random.h>
+#include <adaptrace/scene.h>
+#include <adaptrace/scene_file.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+namespace adaptrace {
+namespace {
+
+constexpr int kLanes = Accelerator::kPacketSize;
+
+bool SameBits(const Rgb& a, const Rgb& b) { return std::memcmp(&a, &b, sizeof(Rgb)) == 0; }
+
+void ExpectSameCounts(const PixelCounts& a, const PixelCounts& b, const std::string& where) {
+  EXPECT_EQ(a.rays.camera, b.rays.camera) << where;
+  EXPECT_EQ(a.rays.shadow, b.rays.shadow) << where;
+  EXPECT_EQ(a.rays.reflection, b.rays.reflection) << where;
+  EXPECT_EQ(a.rays.refraction, b.rays.refraction) << where;
+  EXPECT_EQ(a.nonfinite, b.nonfinite) << where;
+  for (int e = 0; e < kEffectCount; ++e) {
+    EXPECT_EQ(a.effects[e].points, b.effects[e].points) << where << " effect " << e;
+    EXPECT_EQ(a.effects[e].refined, b.effects[e].refined) << where << " effect " << e;
+    EXPECT_EQ(a.effects[e].rays, b.effects[e].rays) << where << " effect " << e;
+    EXPECT_EQ(a.effects[e].max_rays_per_point, b.effects[e].max_rays_per_point)
+        << where << " effect " << e;
+  }
+}
+
+// The default scene with what it lacks for this test: a point light, a second quad light
+// tilted so that many points see it partly or wholly below their horizon, and a glass ball.
+SceneDescription MixedScene() {
+  SceneDescription scene = MakeBuiltinScene("default");
+  scene.point_lights.push_back({{2.5f, 3.0f, 2.0f}, Rgb(6.0f)});
+  scene.quad_lights.push_back({{3.0f, 0.2f, -2.0f}, {0, 2.5f, 0}, {0, 0, 2.5f}, Rgb(4.0f)});
+  const int glass = scene.AddMaterial(
+      {.name = "glass", .diffuse = Rgb(0.0f), .transmissive = Rgb(0.9f), .ior = 1.5f});
+  scene.spheres.push_back({{0.2f, 0.45f, 1.8f}, 0.45f, glass});
+  return scene;
+}
+
+struct PacketCase {
+  std::string name;
+  SceneDescription (*scene)();
+  Method shadows;
+};
+void PrintTo(const PacketCase& c, std::ostream* out) { *out << c.name; }
+
+class PacketShading : public ::testing::TestWithParam<PacketCase> {};
+
+// Random camera rays, packets of every size from 1 to 8, some lanes aimed past the scene:
+// each lane's colour and counts from ShadePacket equal Shade's for that lane alone, and a
+// packet whose lanes share one PixelCounts (as a pixel's samples do) sums the same.
+TEST_P(PacketShading, EqualsShadingEachRayAlone) {
+  SceneDescription description = GetParam().scene();
+  description.image = {64, 48};
+  description.render.shadows.method = GetParam().shadows;
+  description.render.shadows.rays = 8;
+  const Scene scene(description);
+  const Integrator integrator(scene, description.render);
+  const RandomStream random(0x5eed);
+  int lanes_checked = 0, surface_lanes = 0;
+  for (int packet = 0; packet < 120; ++packet) {
+    const int count = 1 + packet % kLanes;
+    Ray rays[kLanes];
+    SurfaceHit hits[kLanes];
+    bool found[kLanes];
+    for (int i = 0; i < count; ++i) {
+      const Vec2 u = random.Uniform2D(static_cast<uint64_t>(packet * kLanes + i));
+      // Film positions a little beyond the image too: rays that miss everything.
+      const CameraSample sample{{(1.2f * u.x - 0.1f) * 64, (1.2f * u.y - 0.1f) * 48}};
+      scene.camera().GenerateRay(sample, rays[i]);
+    }
+    scene.accelerator().IntersectPacket(rays, count, hits, found);
+    const SurfaceHit* hit_of[kLanes];
+    RandomStream paths[kLanes];
+    PixelCounts lane_counts[kLanes], shared_counts, scalar_sum;
+    PixelCounts* lane_pointers[kLanes];
+    PixelCounts* shared_pointers[kLanes];
+    for (int i = 0; i < count; ++i) {
+      hit_of[i] = found[i] ? &hits[i] : nullptr;
+      paths[i] = random.Child(static_cast<uint64_t>(1000 + packet * kLanes + i));
+      lane_pointers[i] = &lane_counts[i];
+      shared_pointers[i] = &shared_counts;
+    }
+    Rgb packet_colours[kLanes], shared_colours[kLanes];
+    integrator.ShadePacket(rays, hit_of, count, paths, lane_pointers, packet_colours);
+    integrator.ShadePacket(rays, hit_of, count, paths, shared_pointers, shared_colours);
+    for (int i = 0; i < count; ++i) {
+      PixelCounts scalar_counts;
+      const Rgb scalar = integrator.Shade(rays[i], hit_of[i], {}, paths[i], scalar_counts);
+      const std::string where = "packet " + std::to_string(packet) + " lane " + std::to_string(i);
+      EXPECT_TRUE(SameBits(packet_colours[i], scalar)) << where;
+      EXPECT_TRUE(SameBits(shared_colours[i], scalar)) << where;
+      ExpectSameCounts(lane_counts[i], scalar_counts, where);
+      scalar_sum += scalar_counts;
+      ++lanes_checked;
+      surface_lanes += found[i] && hits[i].light < 0;
+    }
+    ExpectSameCounts(shared_counts, scalar_sum, "shared, packet " + std::to_string(packet));
+  }
+  EXPECT_EQ(lanes_checked, 120 * (1 + kLanes) / 2);
+  EXPECT_GT(surface_lanes, lanes_checked / 2);  // most lanes shade a surface
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, PacketShading,
+    ::testing::Values(
+        PacketCase{"DefaultHard", [] { return MakeBuiltinScene("default"); }, Method::kOff},
+        PacketCase{"MixedHard", MixedScene, Method::kOff},
+        PacketCase{"MixedUniform", MixedScene, Method::kUniform},
+        PacketCase{"MixedTpm", MixedScene, Method::kTpm},
+        PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kOff}),
+    [](const auto& info) { return info.param.name; });
+
+// The irradiance at packets of points equals the scalar closed form's bits, including
+// points where it must fall back to clipping (light partly below the horizon) or to the
+// scalar formula (behind the light, too near).
+TEST(QuadIrradiancePacket, EqualsTheScalarClosedFormBitForBit) {
+  const QuadLight light{{-1, 2, -0.5f}, {2, 0, 0}, {0, 0, 1}, Rgb(3.0f, 2.0f, 1.0f)};
+  const QuadLightCorners corners(light);
+  const RandomStream random(0x1ab);
+  int partly_below = 0, behind = 0;
+  for (int packet = 0; packet < 300; ++packet) {
+    const int count = 1 + packet % 9;  // also 9: two groups of four and a remainder
+    float px[9], py[9], pz[9], nx[9], ny[9], nz[9];
+    for (int i = 0; i < count; ++i) {
+      const Vec2 u = random.Uniform2D(static_cast<uint64_t>(4 * (packet * 9 + i)));
+      const Vec2 w = random.Uniform2D(static_cast<uint64_t>(4 * (packet * 9 + i) + 1));
+      Vec3 p(6 * u.x - 3, 3.0f * u.y - 0.5f, 4 * w.x - 2);
+      if (i == 3) p = light.Centre() + Vec3(1e-5f, -1e-5f, 0);  // nearer than the fast range
+      const Vec3 n = Normalize(Vec3(w.y - 0.5f, 0.6f, u.x - 0.5f));
+      px[i] = p.x, py[i] = p.y, pz[i] = p.z, nx[i] = n.x, ny[i] = n.y, nz[i] = n.z;
+      partly_below += Dot(light.corner - p, n) < 0 && Dot(light.Centre() - p, n) > 0;
+      behind += p.y > 2;
+    }
+    Rgb packet_irradiance[9];
+    QuadLightIrradiancePacket(corners, count, px, py, pz, nx, ny, nz, packet_irradiance);
+    for (int i = 0; i < count; ++i) {
+      const Rgb scalar = QuadLightIrradiance(corners, {px[i], py[i], pz[i]}, {nx[i], ny[i], nz[i]});
+      EXPECT_TRUE(SameBits(packet_irradiance[i], scalar)) << "packet " << packet << " lane " << i;
+    }
+  }
+  EXPECT_GT(partly_below, 50);
+  EXPECT_GT(behind, 50);
+}
+
+// Shadow rays traced as a packet are occluded exactly where single rays are.
+TEST(OccludedPacket, AgreesWithSingleRays) {
+  const Scene scene(MakeBuiltinScene("default"));
+  const RandomStream random(0x0cc);
+  int occluded_count = 0, checked = 0;
+  for (int packet = 0; packet < 200; ++packet) {
+    const int count = 1 + packet % kLanes;
+    Ray rays[kLanes];
+    for (int i = 0; i < count; ++i) {
+      const Vec2 u = random.Uniform2D(static_cast<uint64_t>(2 * (packet * kLanes + i)));
+      const Vec2 w = random.Uniform2D(static_cast<uint64_t>(2 * (packet * kLanes + i) + 1));
+      rays[i].origin = Vec3(8 * u.x - 4, 2.5f * u.y, 4 * w.x - 3);  // over the floor, by objects
+      rays[i].direction = Vec3(0, 4.5f, 0.5f) - rays[i].origin;     // to the light
+      rays[i].tmax = 0.999f;
+      rays[i].time = w.y;
+    }
+    bool occluded[kLanes];
+    scene.accelerator().OccludedPacket(rays, count, occluded);
+    for (int i = 0; i < count; ++i) {
+      EXPECT_EQ(occluded[i], scene.accelerator().Occluded(rays[i])) << packet << " " << i;
+      occluded_count += occluded[i];
+      ++checked;
+    }
+  }
+  EXPECT_GT(occluded_count, checked / 20);
+  EXPECT_LT(occluded_count, checked - checked / 20);
+}
+
+}  // namespace
+}  // namespace adaptrace
