@@ -88,8 +88,9 @@ void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, 
       if (active[i]) direct[i] = Estimate(sp[i], paths[i], *counts[i]);
     return;
   }
+  const bool point_lights = !scene_.description().point_lights.empty();
   for (int i = 0; i < count; ++i)
-    if (active[i]) direct[i] = PointLights(sp[i], *counts[i]);
+    if (active[i]) direct[i] = point_lights ? PointLights(sp[i], *counts[i]) : Rgb(0.0f);
   for (int light = 0; light < static_cast<int>(light_corners_.size()); ++light)
     HardShadowPacket(light, sp, active, count, paths, counts, direct);
 }

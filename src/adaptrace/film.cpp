@@ -25,14 +25,6 @@ Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)
     if (tracked[i]) effects_[i].resize(size_);
 }
 
-void Film::Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
-  const size_t i = Index(x, y);
-  colour_[i] = colour;
-  rays_[i] = counts.rays;
-  for (int e = 0; e < kEffectCount; ++e)
-    if (!effects_[e].empty()) effects_[e][i] = counts.effects[e];
-}
-
 RayCounts Film::TotalRays() const {
   RayCounts total;
   for (size_t i = 0; i < size_; ++i) total += rays_[i];

@@ -29,7 +29,14 @@ class Film {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  void Set(int x, int y, const Rgb& colour, const PixelCounts& counts);
+  // Inline: it runs once per pixel.
+  void Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
+    const size_t i = Index(x, y);
+    colour_[i] = colour;
+    rays_[i] = counts.rays;
+    for (int e = 0; e < kEffectCount; ++e)
+      if (!effects_[e].empty()) effects_[e][i] = counts.effects[e];
+  }
 
   const Rgb& colour(int x, int y) const { return colour_[Index(x, y)]; }
   const BasicRayCounts<uint32_t>& rays(int x, int y) const { return rays_[Index(x, y)]; }

@@ -235,32 +235,38 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
 void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
                                const float* py, const float* pz, const float* nx, const float* ny,
                                const float* nz, Rgb* irradiance) {
-  int i0 = 0;
 #if defined(__SSE2__)
-  for (; i0 + 4 <= count; i0 += 4) {
-    const __m128 x = _mm_loadu_ps(px + i0), y = _mm_loadu_ps(py + i0), z = _mm_loadu_ps(pz + i0);
+  for (int i0 = 0; i0 < count; i0 += 4) {
+    // Four lanes from i0; past `count` they repeat the last point (and are not written).
+    const auto load = [&](const float* v) {
+      alignas(16) float lanes[4];
+      for (int k = 0; k < 4; ++k) lanes[k] = v[std::min(i0 + k, count - 1)];
+      return _mm_load_ps(lanes);
+    };
+    const __m128 x = load(px), y = load(py), z = load(pz);
+    const __m128 normal_x = load(nx), normal_y = load(ny), normal_z = load(nz);
     // In front of the light, in Dot(p - corner, normal)'s order.
     const __m128 front =
         DotLanes(_mm_sub_ps(x, _mm_set1_ps(light.x[0])), _mm_sub_ps(y, _mm_set1_ps(light.y[0])),
                  _mm_sub_ps(z, _mm_set1_ps(light.z[0])), _mm_set1_ps(light.normal.x),
                  _mm_set1_ps(light.normal.y), _mm_set1_ps(light.normal.z));
     __m128 sums;
-    const int done = QuadFormFactorSums4(light, x, y, z, _mm_loadu_ps(nx + i0),
-                                         _mm_loadu_ps(ny + i0), _mm_loadu_ps(nz + i0), &sums) &
+    const int done = QuadFormFactorSums4(light, x, y, z, normal_x, normal_y, normal_z, &sums) &
                      _mm_movemask_ps(_mm_cmpgt_ps(front, _mm_setzero_ps()));
     alignas(16) float lanes[4];
     _mm_store_ps(lanes, sums);
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 4 && i0 + k < count; ++k) {
       const int i = i0 + k;
       irradiance[i] = done & (1 << k) ? light.radiance * (0.5f * std::abs(lanes[k]))
                                       : QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]),
                                                             Vec3(nx[i], ny[i], nz[i]));
     }
   }
-#endif
-  for (int i = i0; i < count; ++i)
+#else
+  for (int i = 0; i < count; ++i)
     irradiance[i] =
         QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]), Vec3(nx[i], ny[i], nz[i]));
+#endif
 }
 
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {

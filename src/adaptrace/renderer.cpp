@@ -34,7 +34,9 @@ constexpr int kPacket = Accelerator::kPacketSize;
 class TileRenderer {
  public:
   TileRenderer(const Scene& scene, const RenderOptions& options)
-      : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {}
+      : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {
+    estimator_.CountPixel(one_ray_pixel_, 1, false);
+  }
 
   // Renders one tile into the film; returns its counts. Stops early when cancelled,
   // leaving the rest of the tile black.
@@ -102,27 +104,30 @@ class TileRenderer {
         b.paths[i] = pixel.Child(streams::kPath);
       }
       scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
-      b.counts.fill(PixelCounts{});
       const SurfaceHit* hits[kPacket];
       PixelCounts* counts[kPacket];
       for (int i = 0; i < count; ++i) {
         hits[i] = b.found[i] ? &b.hits[i] : nullptr;
+        b.counts[i] = one_ray_pixel_;
         counts[i] = &b.counts[i];
-        estimator_.CountPixel(b.counts[i], 1, false);
       }
       Rgb colours[kPacket];
       estimator_.integrator().ShadePacket(b.rays.data(), hits, count, b.paths.data(), counts,
                                           colours);
+      // The packet's counts summed in 32 bits (a few rays per pixel), then into the totals.
+      PixelCounts packet_counts;
       for (int i = 0; i < count; ++i) {
         film.Set(x_start + i, y, colours[i], b.counts[i]);
-        totals += b.counts[i];
+        packet_counts += b.counts[i];
       }
+      totals += packet_counts;
     }
   }
 
   const Scene& scene_;
   const RenderOptions& options_;
   PixelEstimator estimator_;
+  PixelCounts one_ray_pixel_;  // the counts of a pixel's one camera ray, before shading
 };
 
 std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
