@@ -160,19 +160,32 @@ TEST(OccludedPacket, AgreesWithSingleRays) {
   const RandomStream random(0x0cc);
   int occluded_count = 0, checked = 0;
   for (int packet = 0; packet < 200; ++packet) {
-    const int count = 1 + packet % kLanes;
     Ray rays[kLanes];
-    for (int i = 0; i < count; ++i) {
+    RayPacket packet_rays;
+    bool active[kLanes];
+    for (int i = 0; i < kLanes; ++i) {
       const Vec2 u = random.Uniform2D(static_cast<uint64_t>(2 * (packet * kLanes + i)));
       const Vec2 w = random.Uniform2D(static_cast<uint64_t>(2 * (packet * kLanes + i) + 1));
       rays[i].origin = Vec3(8 * u.x - 4, 2.5f * u.y, 4 * w.x - 3);  // over the floor, by objects
       rays[i].direction = Vec3(0, 4.5f, 0.5f) - rays[i].origin;     // to the light
       rays[i].tmax = 0.999f;
       rays[i].time = w.y;
+      packet_rays.origin_x[i] = rays[i].origin.x, packet_rays.origin_y[i] = rays[i].origin.y;
+      packet_rays.origin_z[i] = rays[i].origin.z;
+      packet_rays.direction_x[i] = rays[i].direction.x;
+      packet_rays.direction_y[i] = rays[i].direction.y;
+      packet_rays.direction_z[i] = rays[i].direction.z;
+      packet_rays.tmin[i] = rays[i].tmin, packet_rays.tmax[i] = rays[i].tmax;
+      packet_rays.time[i] = rays[i].time;
+      active[i] = (packet + i) % 5 != 0;  // some lanes off
     }
     bool occluded[kLanes];
-    scene.accelerator().OccludedPacket(rays, count, occluded);
-    for (int i = 0; i < count; ++i) {
+    scene.accelerator().OccludedPacket(packet_rays, active, occluded);
+    for (int i = 0; i < kLanes; ++i) {
+      if (!active[i]) {
+        EXPECT_FALSE(occluded[i]);
+        continue;
+      }
       EXPECT_EQ(occluded[i], scene.accelerator().Occluded(rays[i])) << packet << " " << i;
       occluded_count += occluded[i];
       ++checked;

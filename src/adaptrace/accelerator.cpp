@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -346,22 +347,39 @@ void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
   }
 }
 
-// Occlusion of a packet; writes occluded[i] for i < count.
-void TraceOccludedPacket(RTCScene scene, const Ray* rays, int count, bool* occluded) {
+// Occlusion of the rays of an Embree packet whose `valid` lanes are -1.
+void TraceOccluded8(RTCScene scene, const int* valid, RTCRay8* packet, bool* occluded) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  alignas(32) int valid[Accelerator::kPacketSize];
-  alignas(32) RTCRay8 packet;
-  FillPacketRays(rays, count, valid, &packet);
-  rtcOccluded8(valid, scene, &context, &packet);
-  for (int i = 0; i < count; ++i) occluded[i] = packet.tfar[i] < 0;  // -inf on a hit
+  rtcOccluded8(valid, scene, &context, packet);
+  for (int i = 0; i < Accelerator::kPacketSize; ++i)
+    occluded[i] = valid[i] && packet->tfar[i] < 0;  // -inf on a hit
 }
 }  // namespace
 
-void Accelerator::OccludedPacket(const Ray* rays, int count, bool* occluded) const {
-  if (t_ray_log) [[unlikely]]
-    t_ray_log->occlusion_packets.emplace_back(rays, rays + count);
-  TraceOccludedPacket(impl_->rtc_scene, rays, count, occluded);
+void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool* occluded) const {
+  if (t_ray_log) [[unlikely]] {
+    std::vector<Ray>& logged = t_ray_log->occlusion_packets.emplace_back();
+    for (int i = 0; i < kPacketSize; ++i)
+      if (active[i]) logged.push_back(rays.ray(i));
+  }
+  alignas(32) int valid[kPacketSize];
+  alignas(32) RTCRay8 packet;
+  constexpr size_t kLaneBytes = sizeof(float) * kPacketSize;
+  std::memcpy(packet.org_x, rays.origin_x, kLaneBytes);
+  std::memcpy(packet.org_y, rays.origin_y, kLaneBytes);
+  std::memcpy(packet.org_z, rays.origin_z, kLaneBytes);
+  std::memcpy(packet.dir_x, rays.direction_x, kLaneBytes);
+  std::memcpy(packet.dir_y, rays.direction_y, kLaneBytes);
+  std::memcpy(packet.dir_z, rays.direction_z, kLaneBytes);
+  std::memcpy(packet.tnear, rays.tmin, kLaneBytes);
+  std::memcpy(packet.tfar, rays.tmax, kLaneBytes);
+  std::memcpy(packet.time, rays.time, kLaneBytes);
+  for (int i = 0; i < kPacketSize; ++i) {
+    valid[i] = active[i] ? -1 : 0;
+    packet.mask[i] = 0xffffffffu, packet.id[i] = static_cast<unsigned>(i), packet.flags[i] = 0;
+  }
+  TraceOccluded8(impl_->rtc_scene, valid, &packet, occluded);
 }
 
 void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const {
@@ -427,9 +445,12 @@ size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end, bool sin
       for (const Ray& ray : packet) hits += OccludedRaw(ray);
       continue;
     }
+    alignas(32) int valid[kPacketSize];
+    alignas(32) RTCRay8 rays;
+    FillPacketRays(packet.data(), static_cast<int>(packet.size()), valid, &rays);
     bool occluded[kPacketSize];
-    TraceOccludedPacket(impl_->rtc_scene, packet.data(), static_cast<int>(packet.size()), occluded);
-    hits += static_cast<size_t>(std::count(occluded, occluded + packet.size(), true));
+    TraceOccluded8(impl_->rtc_scene, valid, &rays, occluded);
+    hits += static_cast<size_t>(std::count(occluded, occluded + kPacketSize, true));
   }
   return hits;
 }

@@ -14,7 +14,7 @@ namespace adaptrace {
 class Accelerator {
  public:
   // Camera rays are traced this many at a time (Embree's 8-wide packets).
-  static constexpr int kPacketSize = 8;
+  static constexpr int kPacketSize = RayPacket::kSize;
 
   // Keeps a reference to `scene`: it must outlive the accelerator.
   explicit Accelerator(const SceneDescription& scene);
@@ -28,9 +28,9 @@ class Accelerator {
   bool Occluded(const Ray& ray) const;
   // Closest hits of `count` <= kPacketSize coherent rays; found[i] says whether ray i hit.
   void IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const;
-  // Occlusion of `count` <= kPacketSize shadow rays at once (Embree's 8-wide packets):
-  // occluded[i] is what Occluded(rays[i]) says.
-  void OccludedPacket(const Ray* rays, int count, bool* occluded) const;
+  // Occlusion of the packet's rays i with active[i] at once (Embree's 8-wide packets):
+  // occluded[i] is what Occluded(packet.ray(i)) says; false for inactive lanes.
+  void OccludedPacket(const RayPacket& packet, const bool* active, bool* occluded) const;
 
   // Raw throughput probes for the benchmarks: trace without building a SurfaceHit.
   bool IntersectRaw(const Ray& ray) const;

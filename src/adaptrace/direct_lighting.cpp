@@ -132,37 +132,46 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
     inverse_distance[i] = inverse;
     weight[i] = cos_theta * cos_light * (inverse * inverse);
   }
-  // Shadow rays of the lanes whose centre is above the horizon, as one packet.
-  Ray rays[kLanes];
-  int lane_of_ray[kLanes];
+  // Shadow rays of the lanes whose centre is above the horizon, as one packet (as in
+  // Visible()); the others fall back to the scalar method.
+  RayPacket rays;
+  bool shoot[kLanes];
   int ray_count = 0;
-  for (int i = 0; i < count; ++i) {
-    if (!active[i] || !reaches[i]) continue;
-    if (!(weight[i] > 0)) {  // the centre is below the horizon: the scalar fallback
+  for (int i = 0; i < kLanes; ++i) {
+    const ShadingPoint& p = sp[std::min(i, count - 1)];
+    rays.origin_x[i] = p.origin.x, rays.origin_y[i] = p.origin.y, rays.origin_z[i] = p.origin.z;
+    rays.time[i] = p.time;
+  }
+  for (int i = 0; i < kLanes; ++i) {
+    rays.direction_x[i] = target.x - rays.origin_x[i];
+    rays.direction_y[i] = target.y - rays.origin_y[i];
+    rays.direction_z[i] = target.z - rays.origin_z[i];
+    rays.tmin[i] = 0;
+    const float gap = kRayOffsetPerScale * target_scale * inverse_distance[i];
+    rays.tmax[i] = std::min(kShadowRayEnd, 1.0f - gap);
+  }
+  for (int i = 0; i < kLanes; ++i) {
+    shoot[i] = i < count && active[i] && reaches[i];
+    if (!shoot[i]) continue;
+    if (!(weight[i] > 0)) {  // the centre is below the horizon
       direct[i] += EstimateQuadLight(index, sp[i], paths[i], *counts[i]);
+      shoot[i] = false;
       continue;
     }
-    Ray& shadow = rays[ray_count];
-    shadow.origin = sp[i].origin;
-    shadow.direction = target - sp[i].origin;
-    // As in Visible().
-    const float gap = kRayOffsetPerScale * target_scale * inverse_distance[i];
-    shadow.tmax = std::min(kShadowRayEnd, 1.0f - gap);
-    shadow.time = sp[i].time;
-    lane_of_ray[ray_count++] = i;
+    ++ray_count;
     ++counts[i]->rays.shadow;
     counts[i]->effect(Effect::kShadows).AddPoint(1, false);
   }
   if (ray_count == 0) return;
   bool occluded[kLanes];
-  scene_.accelerator().OccludedPacket(rays, ray_count, occluded);
+  scene_.accelerator().OccludedPacket(rays, shoot, occluded);
   // The lit lanes' irradiance, together.
   alignas(32) float lx[kLanes], ly[kLanes], lz[kLanes], lnx[kLanes], lny[kLanes], lnz[kLanes];
   int lit[kLanes];
   int lit_count = 0;
-  for (int k = 0; k < ray_count; ++k) {
-    const int i = lane_of_ray[k];
-    if (occluded[k]) {
+  for (int i = 0; i < count; ++i) {
+    if (!shoot[i]) continue;
+    if (occluded[i]) {
       direct[i] += Rgb(0.0f);  // what EstimateQuadLight returns (keeps -0 as the scalar path)
       continue;
     }

@@ -14,6 +14,24 @@ struct Ray {
   float time = 0;  // fraction of the shutter interval, in [0, 1]
 };
 
+// Up to 8 rays as coordinate arrays, the layout of Embree's packets: filled lane by lane in
+// loops the compiler vectorises. Trivial (no initialisers): a packet is made per shading
+// packet, and zeroing it showed in profiles.
+struct RayPacket {
+  static constexpr int kSize = 8;
+  alignas(32) float origin_x[kSize], origin_y[kSize], origin_z[kSize];
+  alignas(32) float direction_x[kSize], direction_y[kSize], direction_z[kSize];
+  alignas(32) float tmin[kSize], tmax[kSize], time[kSize];
+
+  Ray ray(int i) const {
+    Ray r;
+    r.origin = {origin_x[i], origin_y[i], origin_z[i]};
+    r.direction = {direction_x[i], direction_y[i], direction_z[i]};
+    r.tmin = tmin[i], r.tmax = tmax[i], r.time = time[i];
+    return r;
+  }
+};
+
 // Where a ray met a surface.
 struct SurfaceHit {
   float t = 0;
