@@ -212,55 +212,61 @@ struct Accelerator::Impl {
   // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs.
   void FillHit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
                const Vec3& embree_ng, SurfaceHit* hit) const {
+    // Worked out in locals and stored once: writing through `hit` and reading back what was
+    // just written stalled on store forwarding.
     const GeometryRecord& record = records[geom_id];
-    hit->t = t;
-    hit->point = ray.origin + ray.direction * t;
-    hit->light = -1;
+    Vec3 point = ray.origin + ray.direction * t;
+    Vec3 geometric_normal, shading_normal;
+    int material = 0, light = -1;
+    float scale = 0;
     switch (record.kind) {
       case GeometryKind::kSpheres: {
         const Sphere& s = scene.spheres[record.sphere_index[prim_id]];
-        hit->geometric_normal = Normalize(embree_ng);
-        hit->shading_normal = hit->geometric_normal;
-        hit->material = s.material;
-        if (!record.moving) hit->point = OntoSphere(hit->point, s.center, s.radius);
-        hit->scale = s.radius;
+        geometric_normal = Normalize(embree_ng);
+        shading_normal = geometric_normal;
+        material = s.material;
+        if (!record.moving) point = OntoSphere(point, s.center, s.radius);
+        scale = s.radius;
         break;
       }
       case GeometryKind::kQuads:
-        hit->geometric_normal = record.quad_normal[prim_id];
-        hit->shading_normal = hit->geometric_normal;
-        hit->material = record.quad_material[prim_id];
-        hit->light = record.quad_light[prim_id];
-        if (!record.moving)
-          hit->point = OntoPlane(hit->point, record.quad_corner[prim_id], hit->geometric_normal);
-        hit->scale = record.quad_scale[prim_id];
+        geometric_normal = record.quad_normal[prim_id];
+        shading_normal = geometric_normal;
+        material = record.quad_material[prim_id];
+        light = record.quad_light[prim_id];
+        if (!record.moving) point = OntoPlane(point, record.quad_corner[prim_id], geometric_normal);
+        scale = record.quad_scale[prim_id];
         break;
       case GeometryKind::kMesh: {
         const TriangleMesh& mesh = scene.meshes[record.mesh_index];
         const auto& tri = mesh.triangles[prim_id];
-        const Vec3 n = Cross(mesh.positions[tri[1]] - mesh.positions[tri[0]],
-                             mesh.positions[tri[2]] - mesh.positions[tri[0]]);
-        hit->geometric_normal = Normalize(n);
-        if (!record.moving)
-          hit->point = OntoPlane(hit->point, mesh.positions[tri[0]], hit->geometric_normal);
-        hit->scale = MaxComponent(Max(AbsVec(mesh.positions[tri[1]] - mesh.positions[tri[0]]),
-                                      AbsVec(mesh.positions[tri[2]] - mesh.positions[tri[0]])));
-        hit->shading_normal = hit->geometric_normal;
+        const Vec3 p0 = mesh.positions[tri[0]];
+        const Vec3 e1 = mesh.positions[tri[1]] - p0, e2 = mesh.positions[tri[2]] - p0;
+        geometric_normal = Normalize(Cross(e1, e2));
+        if (!record.moving) point = OntoPlane(point, p0, geometric_normal);
+        scale = MaxComponent(Max(AbsVec(e1), AbsVec(e2)));
+        shading_normal = geometric_normal;
         if (!mesh.normals.empty()) {
           const Vec3 interpolated = mesh.normals[tri[0]] * (1 - u - v) + mesh.normals[tri[1]] * u +
                                     mesh.normals[tri[2]] * v;
           const float length = Length(interpolated);
-          if (length > 1e-8f) hit->shading_normal = interpolated / length;
+          if (length > 1e-8f) shading_normal = interpolated / length;
         }
-        hit->material = mesh.material;
+        material = mesh.material;
         break;
       }
     }
     // Moving surfaces keep origin + t * direction and its errors.
     if (record.moving)
-      hit->scale =
-          std::max(hit->scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
-    hit->scale = std::max(hit->scale, MaxAbsComponent(hit->point));
+      scale = std::max(scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
+    scale = std::max(scale, MaxAbsComponent(point));
+    hit->t = t;
+    hit->point = point;
+    hit->geometric_normal = geometric_normal;
+    hit->shading_normal = shading_normal;
+    hit->material = material;
+    hit->light = light;
+    hit->scale = scale;
   }
 };
 
