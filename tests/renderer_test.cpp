@@ -1,4 +1,5 @@
 #include <adaptrace/builtin_scenes.h>
+#include <adaptrace/pixel_estimator.h>
 #include <adaptrace/renderer.h>
 #include <gtest/gtest.h>
 
@@ -58,6 +59,42 @@ TEST(Renderer, DefaultSceneIsLitAndFinite) {
       total += Luminance(result.film.colour(x, y));
     }
   EXPECT_GT(total / (96 * 72), 0.05);
+}
+
+// With every effect off the renderer traces one camera ray per pixel in packets across the
+// row and does not derive the random streams, since nothing draws from them. Shading each
+// pixel alone through PixelEstimator (which derives every stream) must give the same bits:
+// were a feature to draw random numbers with its effect off, this fails.
+TEST(Renderer, OneRayPixelsEqualThePixelEstimatorWithItsStreams) {
+  for (const bool extras : {false, true}) {
+    SceneDescription description = MakeBuiltinScene("default");
+    if (extras) {  // a point light, a glass ball and a glossy-capable mirror
+      description.point_lights.push_back({{2.5f, 3.0f, 2.0f}, Rgb(6.0f)});
+      const int glass = description.AddMaterial(
+          {.name = "glass", .diffuse = Rgb(0.0f), .transmissive = Rgb(0.9f), .ior = 1.5f});
+      description.spheres.push_back({{0.2f, 0.45f, 1.8f}, 0.45f, glass});
+      description.materials[3].roughness = 0.2f;
+    }
+    description.image = {40, 30};
+    description.render = {};
+    const Scene scene(description);
+    RenderOptions options;
+    options.seed = 5;
+    options.threads = 1;
+    options.settings = description.render;
+    const RenderResult result = Render(scene, options);
+    const PixelEstimator estimator(scene, options.settings, options.seed);
+    ASSERT_TRUE(estimator.OneRayPerPixel());
+    int differing = 0;
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) {
+        PixelCounts counts;
+        const Rgb colour = estimator.Estimate(x, y, counts);
+        differing += std::memcmp(&colour, &result.film.colour(x, y), sizeof(Rgb)) != 0;
+        EXPECT_EQ(counts.rays.total(), result.film.rays(x, y).total()) << x << " " << y;
+      }
+    EXPECT_EQ(differing, 0) << (extras ? "with extras" : "default");
+  }
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ class TileRenderer {
   TileRenderer(const Scene& scene, const RenderOptions& options)
       : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {
     estimator_.CountPixel(one_ray_pixel_, 1, false);
+    for (Effect e : kAllEffects) samples_randomly_ |= options.settings[e].method != Method::kOff;
   }
 
   // Renders one tile into the film; returns its counts. Stops early when cancelled,
@@ -97,11 +98,14 @@ class TileRenderer {
       const int count = std::min(kPacket, x1 - x_start);
       const EffectTimer timer(estimator_.PixelTimerMask());
       for (int i = 0; i < count; ++i) {
+        // Without a sampling method nothing draws from the streams: not worth hashing.
         const PixelStreams pixel =
-            estimator_.sampler().Streams(PixelStream(options_.seed, x_start + i, y));
+            samples_randomly_
+                ? estimator_.sampler().Streams(PixelStream(options_.seed, x_start + i, y))
+                : PixelStreams{};
         scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
                                     b.rays[i]);
-        b.paths[i] = pixel.Child(streams::kPath);
+        b.paths[i] = samples_randomly_ ? pixel.Child(streams::kPath) : RandomStream();
       }
       scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
       const SurfaceHit* hits[kPacket];
@@ -127,7 +131,8 @@ class TileRenderer {
   const Scene& scene_;
   const RenderOptions& options_;
   PixelEstimator estimator_;
-  PixelCounts one_ray_pixel_;  // the counts of a pixel's one camera ray, before shading
+  PixelCounts one_ray_pixel_;      // the counts of a pixel's one camera ray, before shading
+  bool samples_randomly_ = false;  // some effect's method draws random numbers
 };
 
 std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
