@@ -278,12 +278,31 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
       inverse_distance[j] = inverse;
       weight[j] = cos_theta * cos_light * (inverse * inverse);
     }
+    // The block's shadow rays as one packet: they leave one point for one light, so they
+    // are as coherent as rays get. Set up as Visible() sets up each.
+    bool occluded[kBlock] = {};
+    if (!assume_visible) {
+      RayPacket rays;
+      bool active[kBlock];
+      for (int j = 0; j < kBlock; ++j) {
+        rays.origin_x[j] = sp.origin.x, rays.origin_y[j] = sp.origin.y;
+        rays.origin_z[j] = sp.origin.z;
+        rays.direction_x[j] = tx[j] - sp.origin.x;
+        rays.direction_y[j] = ty[j] - sp.origin.y;
+        rays.direction_z[j] = tz[j] - sp.origin.z;
+        const float scale = std::max(std::abs(tx[j]), std::max(std::abs(ty[j]), std::abs(tz[j])));
+        const float gap = kRayOffsetPerScale * scale * inverse_distance[j];
+        rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
+        rays.time[j] = sp.time;
+        active[j] = j < n;
+      }
+      scene_.accelerator().OccludedPacket(rays, active, occluded);
+      counts.rays.shadow += static_cast<uint32_t>(n);
+    }
     for (int j = 0; j < n; ++j) {
       const Vec3 target(tx[j], ty[j], tz[j]);
       const SampleGeometry geometry{inverse_distance[j], weight[j]};
-      const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target,
-                                                     sp.time, counts, geometry.inverse_distance);
-      sums += SampleSums(sp, light, target - sp.point, geometry, visible, specular);
+      sums += SampleSums(sp, light, target - sp.point, geometry, !occluded[j], specular);
     }
   }
 }
