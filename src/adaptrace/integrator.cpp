@@ -89,8 +89,8 @@ Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathSt
 }
 
 void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
-                             const RandomStream* paths, PixelCounts* const* counts,
-                             Rgb* colours) const {
+                             const RandomStream* paths, PixelCounts* const* counts, Rgb* colours,
+                             const PathState& state) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   assert(count <= kLanes);
   ShadingPoint sp[kLanes];
@@ -107,7 +107,8 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
     for (int i = 0; i < count; ++i) {
       if (!surface[i]) continue;
       colours[i] += direct[i];
-      AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], {}, paths[i], *counts[i], colours[i]);
+      AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], state, paths[i], *counts[i],
+                  colours[i]);
     }
   }
   for (int i = 0; i < count; ++i) colours[i] = Finite(colours[i], *counts[i]);
@@ -153,7 +154,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   const RandomStream lobe = random.Child(streams::kGlossy);
   const PathState next{state.depth + 1, true};
   // Glossy ray k: lobe sample k, continuing on path stream kGlossyPath + k.
-  const auto trace = [&](int k) {
+  const auto make_ray = [&](int k) {
     Ray reflected;
     reflected.direction = SamplePhongLobe(mirror, exponent, lobe.Uniform2D(k));
     // A lobe sample below the surface is mirrored back above it: keeps the lobe's full
@@ -163,16 +164,44 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
     reflected.time = ray.time;
     ++counts.rays.reflection;
-    return Li(reflected, next, random.Child(streams::kGlossyPath + k), counts);
+    return reflected;
   };
-  if (state.glossy_branched) return m.reflective * trace(0);  // deeper: one ray, no branching
+  if (state.glossy_branched)  // deeper: one ray, no branching
+    return m.reflective * Li(make_ray(0), next, random.Child(streams::kGlossyPath), counts);
+  // Rays [begin, end) into colours[0, end - begin): a point's lobe samples leave one origin
+  // in nearby directions, so they are traced and shaded as packets.
+  const auto trace = [&](int begin, int end, Rgb* colours) {
+    constexpr int kLanes = Accelerator::kPacketSize;
+    PixelCounts* const shared[kLanes] = {&counts, &counts, &counts, &counts,
+                                         &counts, &counts, &counts, &counts};
+    for (int k0 = begin; k0 < end; k0 += kLanes) {
+      const int n = std::min(kLanes, end - k0);
+      Ray rays[kLanes];
+      RandomStream paths[kLanes];
+      for (int j = 0; j < n; ++j) {
+        rays[j] = make_ray(k0 + j);
+        paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
+      }
+      SurfaceHit hits[kLanes];
+      bool found[kLanes];
+      scene_.accelerator().IntersectPacket(rays, n, hits, found);
+      const SurfaceHit* hit_of[kLanes];
+      for (int j = 0; j < n; ++j) hit_of[j] = found[j] ? &hits[j] : nullptr;
+      ShadePacket(rays, hit_of, n, paths, shared, colours + (k0 - begin), next);
+    }
+  };
 
   const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   const EffectSettings& glossy = settings_.glossy;
   Rgb sum(0.0f);
   int drawn = 0;
   const auto draw = [&](int begin, int end) {
-    for (int k = begin; k < end; ++k) sum += trace(k);
+    for (int k0 = begin; k0 < end; k0 += Accelerator::kPacketSize) {
+      const int k1 = std::min(end, k0 + Accelerator::kPacketSize);
+      Rgb colours[Accelerator::kPacketSize];
+      trace(k0, k1, colours);
+      for (int k = k0; k < k1; ++k) sum += colours[k - k0];
+    }
     drawn = end;
   };
   bool refined = false;
@@ -180,7 +209,8 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     // The paper's adaptive glossiness: 4 test rays; if any differs from their mean by more
     // than eps, doubling (8, 16, ...) until the mean moves by less than eps.
     std::array<Rgb, 4> test;
-    for (int k = 0; k < 4; ++k) sum += test[k] = trace(k);
+    trace(0, 4, test.data());
+    for (int k = 0; k < 4; ++k) sum += test[k];
     drawn = 4;
     refined = AnyDiffersFromMean(test, glossy.eps);
     if (refined)

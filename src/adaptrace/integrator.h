@@ -36,12 +36,15 @@ class Integrator {
   Rgb Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
             const RandomStream& random, PixelCounts& counts) const;
 
-  // Shade() for up to Accelerator::kPacketSize camera rays (depth 0) at once: colours[i]
+  // Shade() for up to Accelerator::kPacketSize rays at once: colours[i]
   // for ray i, its path stream paths[i], its counts *counts[i] (lanes may share one). The
   // same bits and counts as Shade lane by lane; direct light is estimated for the packet
   // together (DirectLighting::EstimatePacket).
+  // `state` is where on their paths the rays are (the same for all lanes; camera rays by
+  // default).
   void ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
-                   const RandomStream* paths, PixelCounts* const* counts, Rgb* colours) const;
+                   const RandomStream* paths, PixelCounts* const* counts, Rgb* colours,
+                   const PathState& state = {}) const;
 
   const RenderSettings& settings() const { return settings_; }
 
