@@ -29,6 +29,34 @@ bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& tar
   return !accelerator.Occluded(shadow);
 }
 
+// Visible() from one origin to up to RayPacket::kSize targets (coordinate arrays) at once,
+// as one packet: visible[j] for the active lanes. inverse_distance[j] is Visible's argument
+// (null: each is worked out from its ray). Rays leaving one point for one light are as
+// coherent as rays get.
+void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float time, const float* tx,
+                    const float* ty, const float* tz, const float* inverse_distance,
+                    const bool* active, PixelCounts& counts, bool* visible) {
+  constexpr int kLanes = RayPacket::kSize;
+  RayPacket rays;
+  for (int j = 0; j < kLanes; ++j) {
+    const float dx = tx[j] - origin.x, dy = ty[j] - origin.y, dz = tz[j] - origin.z;
+    rays.origin_x[j] = origin.x, rays.origin_y[j] = origin.y, rays.origin_z[j] = origin.z;
+    rays.direction_x[j] = dx, rays.direction_y[j] = dy, rays.direction_z[j] = dz;
+    const float inverse =
+        inverse_distance ? inverse_distance[j] : 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float scale = std::max(std::abs(tx[j]), std::max(std::abs(ty[j]), std::abs(tz[j])));
+    const float gap = kRayOffsetPerScale * scale * inverse;
+    rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
+    rays.time[j] = time;
+  }
+  bool occluded[kLanes];
+  accelerator.OccludedPacket(rays, active, occluded);
+  for (int j = 0; j < kLanes; ++j) {
+    visible[j] = active[j] && !occluded[j];
+    counts.rays.shadow += active[j];
+  }
+}
+
 // Where a shadow sample lands, seen from the shading point: 1/r and the irradiance
 // integrand g = cos(theta) cos(theta_light) / r^2. One square root and one division: this
 // runs for every shadow ray.
@@ -278,31 +306,18 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
       inverse_distance[j] = inverse;
       weight[j] = cos_theta * cos_light * (inverse * inverse);
     }
-    // The block's shadow rays as one packet: they leave one point for one light, so they
-    // are as coherent as rays get. Set up as Visible() sets up each.
-    bool occluded[kBlock] = {};
+    bool visible[kBlock];
     if (!assume_visible) {
-      RayPacket rays;
       bool active[kBlock];
-      for (int j = 0; j < kBlock; ++j) {
-        rays.origin_x[j] = sp.origin.x, rays.origin_y[j] = sp.origin.y;
-        rays.origin_z[j] = sp.origin.z;
-        rays.direction_x[j] = tx[j] - sp.origin.x;
-        rays.direction_y[j] = ty[j] - sp.origin.y;
-        rays.direction_z[j] = tz[j] - sp.origin.z;
-        const float scale = std::max(std::abs(tx[j]), std::max(std::abs(ty[j]), std::abs(tz[j])));
-        const float gap = kRayOffsetPerScale * scale * inverse_distance[j];
-        rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
-        rays.time[j] = sp.time;
-        active[j] = j < n;
-      }
-      scene_.accelerator().OccludedPacket(rays, active, occluded);
-      counts.rays.shadow += static_cast<uint32_t>(n);
+      for (int j = 0; j < kBlock; ++j) active[j] = j < n;
+      VisibleTargets(scene_.accelerator(), sp.origin, sp.time, tx, ty, tz, inverse_distance, active,
+                     counts, visible);
     }
     for (int j = 0; j < n; ++j) {
       const Vec3 target(tx[j], ty[j], tz[j]);
       const SampleGeometry geometry{inverse_distance[j], weight[j]};
-      sums += SampleSums(sp, light, target - sp.point, geometry, !occluded[j], specular);
+      sums += SampleSums(sp, light, target - sp.point, geometry, assume_visible || visible[j],
+                         specular);
     }
   }
 }
@@ -314,12 +329,22 @@ DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const Sh
   // A corner below the point's horizon is hidden by the surface itself (the exact irradiance
   // already leaves that part of the light out), not by an occluder: only the corners above
   // the horizon are tested. QuadLightReaches guarantees there is one.
-  int corners_tested = 0, corners_visible = 0;
+  // The corners' rays go as one packet.
+  constexpr int kLanes = RayPacket::kSize;
+  alignas(32) float cx[kLanes] = {}, cy[kLanes] = {}, cz[kLanes] = {};
+  bool tested[kLanes] = {}, visible[kLanes];
+  int corner = 0, corners_tested = 0, corners_visible = 0;
   for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}}) {
-    const Vec3 corner = QuadLightPoint(light, st.x, st.y);
-    if (Dot(sp.normal, corner - sp.point) <= 0) continue;
-    ++corners_tested;
-    corners_visible += Visible(scene_.accelerator(), sp.origin, corner, sp.time, counts);
+    const Vec3 c = QuadLightPoint(light, st.x, st.y);
+    cx[corner] = c.x, cy[corner] = c.y, cz[corner] = c.z;
+    tested[corner] = Dot(sp.normal, c - sp.point) > 0;
+    corners_tested += tested[corner++];
+  }
+  for (int j = corner; j < kLanes; ++j) cx[j] = cx[0], cy[j] = cy[0], cz[j] = cz[0];
+  if (corners_tested > 0) {
+    VisibleTargets(scene_.accelerator(), sp.origin, sp.time, cx, cy, cz, nullptr, tested, counts,
+                   visible);
+    for (int j = 0; j < corner; ++j) corners_visible += visible[j];
   }
   const int n = shadows_.rays;
   LightEstimate estimate;
