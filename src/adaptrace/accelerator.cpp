@@ -33,6 +33,9 @@ void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
 
 thread_local Accelerator::RayLog* t_ray_log = nullptr;
 
+// Fewer active shadow rays than this go to Embree one by one.
+constexpr int kMinOcclusionPacket = 2;
+
 // origin + t * direction carries rounding errors of the size of |origin| and t, whatever
 // the surface's own size (a camera 1e4 away gives a unit sphere's points errors of 1e-3).
 // Static surfaces put the point back on themselves in double precision, so only the
@@ -364,6 +367,13 @@ void TraceOccluded8(RTCScene scene, const int* valid, RTCRay8* packet, bool* occ
 }  // namespace
 
 void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool* occluded) const {
+  int active_count = 0;
+  for (int i = 0; i < kPacketSize; ++i) active_count += active[i];
+  // A lone ray is cheaper as a single-ray query than as a packet (and is logged as one).
+  if (active_count < kMinOcclusionPacket) {
+    for (int i = 0; i < kPacketSize; ++i) occluded[i] = active[i] && Occluded(rays.ray(i));
+    return;
+  }
   if (t_ray_log) [[unlikely]] {
     std::vector<Ray>& logged = t_ray_log->occlusion_packets.emplace_back();
     for (int i = 0; i < kPacketSize; ++i)

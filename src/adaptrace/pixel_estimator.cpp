@@ -68,6 +68,10 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
       hit_of[i] = found[i] ? &hits[i] : nullptr;
       paths[i] = pixel.Child(path_ids[j0 + i]);
     }
+    if (n == 1) {  // a lone ray (SQM): the scalar path has no lanes to fill
+      colours[j0] = integrator_.Shade(rays[0], hit_of[0], {}, paths[0], counts);
+      continue;
+    }
     integrator_.ShadePacket(rays, hit_of, n, paths, lane_counts, colours + j0);
   }
 }
