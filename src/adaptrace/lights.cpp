@@ -238,11 +238,11 @@ void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const f
 #if defined(__SSE2__)
   for (int i0 = 0; i0 < count; i0 += 4) {
     // Four lanes from i0; past `count` they repeat the last point (and are not written).
-    const auto load = [&](const float* v) {
-      alignas(16) float lanes[4];
-      for (int k = 0; k < 4; ++k) lanes[k] = v[std::min(i0 + k, count - 1)];
-      return _mm_load_ps(lanes);
-    };
+    // Put together in registers: through a stack array, four scalar stores and a vector
+    // load stalled on store forwarding.
+    const int i1 = std::min(i0 + 1, count - 1), i2 = std::min(i0 + 2, count - 1),
+              i3 = std::min(i0 + 3, count - 1);
+    const auto load = [&](const float* v) { return _mm_setr_ps(v[i0], v[i1], v[i2], v[i3]); };
     const __m128 x = load(px), y = load(py), z = load(pz);
     const __m128 normal_x = load(nx), normal_y = load(ny), normal_z = load(nz);
     // In front of the light, in Dot(p - corner, normal)'s order.
