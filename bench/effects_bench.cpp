@@ -12,8 +12,8 @@
 //              shares use CPU time with one thread (other processes on a shared machine
 //              barely move it) and wall time with more.
 //   raw Embree the same rays, recorded during one extra one-thread render with
-//              Accelerator::SetThreadRayLog and replayed with no shading (camera packets as
-//              8-wide packets, the rest one ray at a time), on --threads threads.
+//              Accelerator::SetThreadRayLog and replayed with no shading, the same calls
+//              (packets as 8-wide packets, single rays one at a time), on --threads threads.
 //              Renders and replays alternate, so both see the same load.
 //   Embree %   replay time / render time: the share of the render spent in Embree (ray
 //              setup included, hit decoding not). It is also the renderer's rays/s as a
@@ -22,8 +22,9 @@
 //              100% minus that.
 //   error      relMSE and RMSE against a converged reference (the effect's uniform method,
 //              stratified for aa, at --reference-rays), cached like `adaptrace compare`'s.
-// A second table gives raw Embree Mrays/s by kind of query: the replayed camera packets,
-// single closest-hit and occlusion rays, and incoherent rays (random origins in the scene's
+// A second table gives raw Embree Mrays/s by kind of query: the replayed closest-hit packets
+// (camera rays, glossy lobe samples), single closest-hit rays, shadow rays (packets and
+// single), and incoherent rays (random origins in the scene's
 // bounds, random directions for closest hit, random segments inside the bounds for
 // occlusion), traced one at a time: the baseline for "incoherent rays are slower".
 //
@@ -40,11 +41,11 @@
 #include <tbb/task_arena.h>
 
 #include <CLI/CLI.hpp>
-#include <ctime>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -110,9 +111,8 @@ void Replay(const Accelerator& accelerator, const Accelerator::RayLog& log,
             tbb::task_arena& arena) {
   std::atomic<size_t> hits{0};
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
-      hits += accelerator.Replay(log, r.begin(), r.end());
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10),
+                      [&](const auto& r) { hits += accelerator.Replay(log, r.begin(), r.end()); });
   });
 }
 
@@ -133,8 +133,8 @@ Box SceneBounds(const SceneDescription& scene) {
   for (const Sphere& s : scene.spheres)
     for (float sign : {-1.0f, 1.0f}) add_moving(s.center + Vec3(sign * s.radius), s.velocity);
   for (const Quad& q : scene.quads)
-    for (const Vec3& p : {q.corner, q.corner + q.edge_u, q.corner + q.edge_v,
-                          q.corner + q.edge_u + q.edge_v})
+    for (const Vec3& p :
+         {q.corner, q.corner + q.edge_u, q.corner + q.edge_v, q.corner + q.edge_u + q.edge_v})
       add_moving(p, q.velocity);
   for (const QuadLight& l : scene.quad_lights)
     for (const Vec3& p : {l.corner, l.corner + l.edge_u + l.edge_v}) box.Add(p);
@@ -268,7 +268,7 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     result.replay.Keep(Time([&] { Replay(accelerator, log, arena); }));
   }
   result.rays = last->rays();
-  {  // The same rays by kind: camera packets, single closest hits, occlusion.
+  {  // The same rays by kind: closest-hit packets, single closest hits, shadow rays.
     Accelerator::RayLog part;
     const auto replay_part = [&](size_t* rays) {
       *rays = part.size();
@@ -283,6 +283,7 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     result.closest_mrays_per_s = replay_part(&result.closest_rays);
     part.closest = {};
     part.occlusion = std::move(log.occlusion);
+    part.occlusion_packets = std::move(log.occlusion_packets);
     result.occlusion_mrays_per_s = replay_part(&result.occlusion_rays);
   }
   result.incoherent = MeasureIncoherent(scene, o.incoherent_rays, o.threads, o.repeats);
@@ -294,10 +295,9 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     const auto start = std::chrono::steady_clock::now();
     const Image reference = ReferenceImage(scene, bench.effect, {o.reference_rays, o.cache},
                                            reference_options, &rendered);
-    result.reference_note = fmt::format("{} {} rays, {} ({:.1f} s)",
-                                        bench.effect == Effect::kAa ? "stratified" : "uniform",
-                                        o.reference_rays, rendered ? "rendered" : "cached",
-                                        Seconds(start));
+    result.reference_note = fmt::format(
+        "{} {} rays, {} ({:.1f} s)", bench.effect == Effect::kAa ? "stratified" : "uniform",
+        o.reference_rays, rendered ? "rendered" : "cached", Seconds(start));
     const ImageErrors errors = CompareImages(last->film.ToImage(), reference);
     result.has_error = true;
     result.rel_mse = errors.rel_mse;
@@ -346,17 +346,17 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
       o.rays, o.width, o.height, o.threads, o.repeats,
       o.threads == 1 ? "thread CPU time" : "wall time");
   const std::vector<std::string> header = {
-      "effect", "scene", "wall s", "cpu s", "rays/px", "camera", "shadow", "refl+refr", "Mrays/s",
-      "raw Mrays/s", "Embree %", "shading %", "relMSE", "RMSE"};
+      "effect",    "scene",   "wall s",      "cpu s",    "rays/px",   "camera", "shadow",
+      "refl+refr", "Mrays/s", "raw Mrays/s", "Embree %", "shading %", "relMSE", "RMSE"};
   row(header);
   rule(header.size());
   for (const EffectResult& r : results) {
     const bool replayed = r.logged_rays > 0;
     row({std::string(EffectName(r.bench->effect)), r.bench->scene,
-         fmt::format("{:.3f}", r.render.wall), r.threads == 1 ? fmt::format("{:.3f}", r.render.cpu) : "-",
-         fmt::format("{:.1f}", r.rays.total() / r.pixels()),
-         fmt::format("{}", r.rays.camera), fmt::format("{}", r.rays.shadow),
-         fmt::format("{}", r.rays.reflection + r.rays.refraction),
+         fmt::format("{:.3f}", r.render.wall),
+         r.threads == 1 ? fmt::format("{:.3f}", r.render.cpu) : "-",
+         fmt::format("{:.1f}", r.rays.total() / r.pixels()), fmt::format("{}", r.rays.camera),
+         fmt::format("{}", r.rays.shadow), fmt::format("{}", r.rays.reflection + r.rays.refraction),
          fmt::format("{:.2f}", r.render_mrays_per_s()),
          replayed ? fmt::format("{:.2f}", r.raw_mrays_per_s()) : "-",
          replayed ? fmt::format("{:.0f}", 100 * r.embree_share()) : "-",
@@ -365,10 +365,11 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
   }
   if (results.empty() || results[0].logged_rays == 0) return;
 
-  fmt::print("\nRaw Embree Mrays/s by kind, {} thread(s): the replayed rays of each render, "
-             "and {} incoherent rays (hit/occluded share in brackets)\n\n",
-             o.threads, o.incoherent_rays);
-  const std::vector<std::string> kinds = {"effect",       "scene",       "camera packets",
+  fmt::print(
+      "\nRaw Embree Mrays/s by kind, {} thread(s): the replayed rays of each render, "
+      "and {} incoherent rays (hit/occluded share in brackets)\n\n",
+      o.threads, o.incoherent_rays);
+  const std::vector<std::string> kinds = {"effect",         "scene",        "closest packets",
                                           "single closest", "shadow occl.", "random closest",
                                           "random occl."};
   widths.clear();
@@ -404,7 +405,8 @@ int Main(int argc, char** argv) {
   app.add_option("--effects", effects, "Effects to run")->delimiter(',');
   app.add_option("--width", o.width)->check(CLI::PositiveNumber);
   app.add_option("--height", o.height)->check(CLI::PositiveNumber);
-  app.add_option("--rays", o.rays, "N of the uniform method")->check(CLI::Range(1, kMaxRaysPerPoint));
+  app.add_option("--rays", o.rays, "N of the uniform method")
+      ->check(CLI::Range(1, kMaxRaysPerPoint));
   app.add_option("--threads", o.threads, "Render and replay threads (1: numbers per core)")
       ->check(CLI::PositiveNumber);
   app.add_option("--repeats", o.repeats, "Timed runs of each measurement; the fastest counts")
