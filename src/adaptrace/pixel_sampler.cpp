@@ -38,10 +38,10 @@ CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pix
   CameraSample sample;
   sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
   const EffectSettings& motion = settings_.motion;
-  const int slot = j % motion.rays;
   if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
-    sample.time = EvenTime(slot, motion.rays);
+    sample.time = EvenTime(j % motion.rays, motion.rays);
   } else if (motion.method == Method::kJittered) {
+    const int slot = j % motion.rays;
     sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
   }
   if (settings_.dof.method == Method::kUniform)
