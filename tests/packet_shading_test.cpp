@@ -52,6 +52,7 @@ struct PacketCase {
   std::string name;
   SceneDescription (*scene)();
   Method shadows;
+  int shadow_rays = 8;
 };
 void PrintTo(const PacketCase& c, std::ostream* out) { *out << c.name; }
 
@@ -64,7 +65,7 @@ TEST_P(PacketShading, EqualsShadingEachRayAlone) {
   SceneDescription description = GetParam().scene();
   description.image = {64, 48};
   description.render.shadows.method = GetParam().shadows;
-  description.render.shadows.rays = 8;
+  description.render.shadows.rays = GetParam().shadow_rays;
   const Scene scene(description);
   const Integrator integrator(scene, description.render);
   const RandomStream random(0x5eed);
@@ -118,6 +119,10 @@ INSTANTIATE_TEST_SUITE_P(
         PacketCase{"DefaultHard", [] { return MakeBuiltinScene("default"); }, Method::kOff},
         PacketCase{"MixedHard", MixedScene, Method::kOff},
         PacketCase{"MixedUniform", MixedScene, Method::kUniform},
+        // Fewer rays than a packet: several points' rays share packets, and with 3 a point's
+        // rays straddle two.
+        PacketCase{"MixedUniform4", MixedScene, Method::kUniform, 4},
+        PacketCase{"MixedUniform3", MixedScene, Method::kUniform, 3},
         PacketCase{"MixedTpm", MixedScene, Method::kTpm},
         PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kOff}),
     [](const auto& info) { return info.param.name; });

@@ -5,6 +5,8 @@
 #include <adaptrace/materials.h>
 #include <adaptrace/sample_streams.h>
 
+#include <optional>
+
 namespace adaptrace {
 
 DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
@@ -33,6 +35,19 @@ bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& tar
 // as one packet: visible[j] for the active lanes. inverse_distance[j] is Visible's argument
 // (null: each is worked out from its ray). Rays leaving one point for one light are as
 // coherent as rays get.
+// Lane `j` of `rays`: the shadow ray from `origin` to (x, y, z) as Visible() makes it, given
+// `inverse` = 1 / |target - point| (Visible's argument).
+inline void ShadowRayTo(RayPacket& rays, int j, const Vec3& origin, float time, float x, float y,
+                        float z, float inverse) {
+  rays.origin_x[j] = origin.x, rays.origin_y[j] = origin.y, rays.origin_z[j] = origin.z;
+  rays.direction_x[j] = x - origin.x, rays.direction_y[j] = y - origin.y;
+  rays.direction_z[j] = z - origin.z;
+  const float scale = std::max(std::abs(x), std::max(std::abs(y), std::abs(z)));
+  const float gap = kRayOffsetPerScale * scale * inverse;
+  rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
+  rays.time[j] = time;
+}
+
 void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float time, const float* tx,
                     const float* ty, const float* tz, const float* inverse_distance,
                     const bool* active, PixelCounts& counts, bool* visible) {
@@ -40,14 +55,9 @@ void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float ti
   RayPacket rays;
   for (int j = 0; j < kLanes; ++j) {
     const float dx = tx[j] - origin.x, dy = ty[j] - origin.y, dz = tz[j] - origin.z;
-    rays.origin_x[j] = origin.x, rays.origin_y[j] = origin.y, rays.origin_z[j] = origin.z;
-    rays.direction_x[j] = dx, rays.direction_y[j] = dy, rays.direction_z[j] = dz;
     const float inverse =
         inverse_distance ? inverse_distance[j] : 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-    const float scale = std::max(std::abs(tx[j]), std::max(std::abs(ty[j]), std::abs(tz[j])));
-    const float gap = kRayOffsetPerScale * scale * inverse;
-    rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
-    rays.time[j] = time;
+    ShadowRayTo(rays, j, origin, time, tx[j], ty[j], tz[j], inverse);
   }
   bool occluded[kLanes];
   accelerator.OccludedPacket(rays, active, occluded);
@@ -88,6 +98,39 @@ inline LightSampleSums SampleSums(const ShadingPoint& sp, const QuadLight& light
   return sums;
 }
 
+// Uniform samples [k0, k0 + n) of a quad light seen from a point, n <= kSize: where they land
+// and LightSampleGeometry for each, lane by lane in plain float arrays the compiler vectorises
+// (the same operations in the same order as one at a time). Lanes past n aim at the centre.
+struct SampleBlock {
+  static constexpr int kSize = RayPacket::kSize;
+  alignas(32) float tx[kSize], ty[kSize], tz[kSize], inverse_distance[kSize], weight[kSize];
+
+  SampleBlock(const QuadLight& light, const Vec3& light_normal, const ShadingPoint& sp,
+              const RandomStream& random, int k0, int n) {
+    alignas(32) float s[kSize], t[kSize];
+    for (int j = 0; j < n; ++j) {
+      const Vec2 st = random.Uniform2D(static_cast<uint64_t>(k0 + j));
+      s[j] = st.x, t[j] = st.y;
+    }
+    for (int j = 0; j < kSize; ++j) {  // all lanes: fixed trip count, no remainder loop
+      const float sj = j < n ? s[j] : 0.5f, tj = j < n ? t[j] : 0.5f;
+      tx[j] = (light.corner.x + light.edge_u.x * sj) + light.edge_v.x * tj;
+      ty[j] = (light.corner.y + light.edge_u.y * sj) + light.edge_v.y * tj;
+      tz[j] = (light.corner.z + light.edge_u.z * sj) + light.edge_v.z * tj;
+      const float dx = tx[j] - sp.point.x, dy = ty[j] - sp.point.y, dz = tz[j] - sp.point.z;
+      const float inverse = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float cos_theta =
+          std::max(0.0f, sp.normal.x * dx + sp.normal.y * dy + sp.normal.z * dz) * inverse;
+      const float cos_light =
+          std::max(0.0f, -(light_normal.x * dx + light_normal.y * dy + light_normal.z * dz)) *
+          inverse;
+      inverse_distance[j] = inverse;
+      weight[j] = cos_theta * cos_light * (inverse * inverse);
+    }
+  }
+  Vec3 target(int j) const { return {tx[j], ty[j], tz[j]}; }
+};
+
 // QuadLightRadiance once the unoccluded irradiance is known (and some sample was visible).
 inline Rgb QuadLightRadianceFrom(const ShadingPoint& sp, const QuadLightCorners& light,
                                  const Rgb& irradiance, const LightSampleSums& sums) {
@@ -111,7 +154,8 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
 void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
                                     const RandomStream* paths, PixelCounts* const* counts,
                                     Rgb* direct) const {
-  if (shadows_.method != Method::kOff) {  // sampling methods: their own blocks per point
+  const bool few_uniform = shadows_.method == Method::kUniform && shadows_.rays < RayPacket::kSize;
+  if (shadows_.method != Method::kOff && !few_uniform) {  // their own blocks per point
     for (int i = 0; i < count; ++i)
       if (active[i]) direct[i] = Estimate(sp[i], paths[i], *counts[i]);
     return;
@@ -119,8 +163,74 @@ void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, 
   const bool point_lights = !scene_.description().point_lights.empty();
   for (int i = 0; i < count; ++i)
     if (active[i]) direct[i] = point_lights ? PointLights(sp[i], *counts[i]) : Rgb(0.0f);
-  for (int light = 0; light < static_cast<int>(light_corners_.size()); ++light)
-    HardShadowPacket(light, sp, active, count, paths, counts, direct);
+  for (int light = 0; light < static_cast<int>(light_corners_.size()); ++light) {
+    if (few_uniform)
+      UniformShadowPacket(light, sp, active, count, paths, counts, direct);
+    else
+      HardShadowPacket(light, sp, active, count, paths, counts, direct);
+  }
+}
+
+void DirectLighting::UniformShadowPacket(int index, const ShadingPoint* sp, const bool* active,
+                                         int count, const RandomStream* paths,
+                                         PixelCounts* const* counts, Rgb* direct) const {
+  constexpr int kLanes = RayPacket::kSize;
+  const EffectTimer timer(EffectTimer::Bit(Effect::kShadows));
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const Vec3& light_normal = light_corners_[index].unit_normal;
+  const int n = shadows_.rays;  // < kLanes
+  // Each reaching point's samples, as EstimateQuadLight's AddUniformSamples draws them.
+  std::array<std::optional<SampleBlock>, kLanes> blocks;
+  for (int i = 0; i < count; ++i)
+    if (active[i] && QuadLightReaches(light_corners_[index], sp[i].point, sp[i].normal))
+      blocks[i].emplace(light, light_normal, sp[i], paths[i].Child(streams::kShadow + index), 0, n);
+  // Their shadow rays, point after point, in full packets.
+  bool occluded[kLanes][kLanes];  // [point][sample]
+  RayPacket rays;
+  bool slot_active[kLanes] = {};
+  int slot_point[kLanes], slot_sample[kLanes], filled = 0;
+  const auto flush = [&] {
+    for (int k = filled; k < kLanes; ++k) {  // unused lanes hold a copy of the first ray
+      for (float* field : {rays.origin_x, rays.origin_y, rays.origin_z, rays.direction_x,
+                           rays.direction_y, rays.direction_z, rays.tmin, rays.tmax, rays.time})
+        field[k] = field[0];
+      slot_active[k] = false;
+    }
+    bool result[kLanes];
+    scene_.accelerator().OccludedPacket(rays, slot_active, result);
+    for (int k = 0; k < filled; ++k) occluded[slot_point[k]][slot_sample[k]] = result[k];
+    filled = 0;
+  };
+  for (int i = 0; i < count; ++i) {
+    if (!blocks[i]) continue;
+    for (int j = 0; j < n; ++j) {
+      ShadowRayTo(rays, filled, sp[i].origin, sp[i].time, blocks[i]->tx[j], blocks[i]->ty[j],
+                  blocks[i]->tz[j], blocks[i]->inverse_distance[j]);
+      slot_active[filled] = true, slot_point[filled] = i, slot_sample[filled] = j;
+      if (++filled == kLanes) flush();
+    }
+  }
+  if (filled > 0) flush();
+  // Each point's sums in sample order, then EstimateQuadLight's ending.
+  for (int i = 0; i < count; ++i) {
+    if (!blocks[i]) continue;
+    const SampleBlock& block = *blocks[i];
+    counts[i]->rays.shadow += static_cast<uint32_t>(n);
+    const bool specular = HasSpecularLobe(*sp[i].material);
+    LightSampleSums sums;
+    for (int j = 0; j < n; ++j)
+      sums += SampleSums(sp[i], light, block.target(j) - sp[i].point,
+                         {block.inverse_distance[j], block.weight[j]}, !occluded[i][j], specular);
+    uint32_t point_rays = static_cast<uint32_t>(n);
+    if (sums.total_weight <= 0) {  // every sample below the horizon: as EstimateQuadLight
+      sums = SampleQuadLightPoint(index, sp[i],
+                                  QuadLightCentreAboveHorizon(light, sp[i].point, sp[i].normal),
+                                  false, *counts[i]);
+      ++point_rays;
+    }
+    counts[i]->effect(Effect::kShadows).AddPoint(point_rays, false);
+    direct[i] += QuadLightRadiance(index, sp[i], sums);
+  }
 }
 
 void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const bool* active,
@@ -275,37 +385,18 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
                                        const RandomStream& random, int begin, int end,
                                        bool assume_visible, LightSampleSums& sums,
                                        PixelCounts& counts) const {
-  // Blocks of samples: first the geometry of a block, LightSampleGeometry lane by lane in
-  // plain float arrays the compiler vectorises (the same operations in the same order), then
-  // the shadow rays and sums in sample order, so the sums are the same bits as adding
+  // Blocks of samples: first the geometry of a block (SampleBlock), then the shadow rays
+  // (one packet) and the sums in sample order, so the sums are the same bits as adding
   // SampleQuadLight's one by one.
-  constexpr int kBlock = 8;
+  constexpr int kBlock = SampleBlock::kSize;
   const QuadLight& light = scene_.description().quad_lights[index];
   const Vec3& light_normal = light_corners_[index].unit_normal;
   const bool specular = HasSpecularLobe(*sp.material);
   for (int k0 = begin; k0 < end; k0 += kBlock) {
     const int n = std::min(kBlock, end - k0);
-    alignas(32) float s[kBlock], t[kBlock];
-    for (int j = 0; j < n; ++j) {
-      const Vec2 st = random.Uniform2D(static_cast<uint64_t>(k0 + j));
-      s[j] = st.x, t[j] = st.y;
-    }
-    alignas(32) float tx[kBlock], ty[kBlock], tz[kBlock], inverse_distance[kBlock], weight[kBlock];
-    for (int j = 0; j < kBlock; ++j) {  // all lanes: fixed trip count, no remainder loop
-      const float sj = j < n ? s[j] : 0.5f, tj = j < n ? t[j] : 0.5f;
-      tx[j] = (light.corner.x + light.edge_u.x * sj) + light.edge_v.x * tj;
-      ty[j] = (light.corner.y + light.edge_u.y * sj) + light.edge_v.y * tj;
-      tz[j] = (light.corner.z + light.edge_u.z * sj) + light.edge_v.z * tj;
-      const float dx = tx[j] - sp.point.x, dy = ty[j] - sp.point.y, dz = tz[j] - sp.point.z;
-      const float inverse = 1.0f / std::sqrt(dx * dx + dy * dy + dz * dz);
-      const float cos_theta =
-          std::max(0.0f, sp.normal.x * dx + sp.normal.y * dy + sp.normal.z * dz) * inverse;
-      const float cos_light =
-          std::max(0.0f, -(light_normal.x * dx + light_normal.y * dy + light_normal.z * dz)) *
-          inverse;
-      inverse_distance[j] = inverse;
-      weight[j] = cos_theta * cos_light * (inverse * inverse);
-    }
+    const SampleBlock block(light, light_normal, sp, random, k0, n);
+    const float *tx = block.tx, *ty = block.ty, *tz = block.tz;
+    const float *inverse_distance = block.inverse_distance, *weight = block.weight;
     bool visible[kBlock];
     if (!assume_visible) {
       bool active[kBlock];

@@ -70,7 +70,8 @@ class DirectLighting {
   // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
   // active[i], bit for bit and count for count what Estimate gives lane by lane. With hard
   // shadows the points go through the light's closed forms together (SSE lanes) and their
-  // shadow rays to Embree as one packet per light.
+  // shadow rays to Embree as one packet per light; with a few uniform samples per point
+  // the points' shadow rays fill packets together.
   void EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
                       const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
@@ -104,6 +105,11 @@ class DirectLighting {
                                PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
+  // The uniform method's EstimateQuadLight with fewer than 8 rays at the active points of a
+  // packet, added to direct: the points' shadow rays fill whole packets together.
+  void UniformShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,
+                           const RandomStream* paths, PixelCounts* const* counts,
+                           Rgb* direct) const;
   // The hard method's EstimateQuadLight at the active points of a packet, added to direct.
   void HardShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,
                         const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
