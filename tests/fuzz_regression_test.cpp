@@ -155,6 +155,14 @@ TEST(FuzzFinding, PlyNegativeListCountIsRefused) {
       << message;
 }
 
+TEST(FuzzFinding, GltfSkinWithoutInverseBindMatricesIsRefused) {
+  // glTF allows a skin to leave out its inverse bind matrices; assimp then read through a
+  // null pointer (found by CI's 12 s run of fuzz_mesh_gltf).
+  const std::string message =
+      ReplayFile("fuzz_mesh_gltf", "skin-without-inverse-bind-matrices.gltf");
+  EXPECT_TRUE(Contains(message, "skin 0 has no \"inverseBindMatrices\"")) << message;
+}
+
 TEST(FuzzFinding, PlyElementDeclaredTwiceIsRefused) {
   // assimp sized the vertex array by one "element vertex" line and filled it by the other:
   // a heap buffer overflow (found by replaying the fuzzer's corpus under valgrind).

@@ -198,6 +198,8 @@ std::optional<std::string> DataUriBytes(std::string_view uri) {
 //    later reads the vertex of the face it dropped (a null pointer). Out-of-range indices
 //    are refused in triangles too ("malformed mesh"), after assimp has dropped them. Index
 //    data this does not read (sparse, broken) is refused for fans and loops.
+//  * a skin used by a node without "inverseBindMatrices": assimp dereferences the missing
+//    accessor (a null pointer).
 void CheckGltf(const std::filesystem::path& path) {
   const std::string extension = LowerCaseExtension(path);
   if (extension != ".gltf" && extension != ".glb") return;
@@ -279,6 +281,20 @@ void CheckGltf(const std::filesystem::path& path) {
     }
     return largest;
   };
+
+  // A skin that a node uses must name its inverse bind matrices. glTF lets it leave them out
+  // (identity matrices), but assimp then reads through a null pointer.
+  if (const Json* nodes = member(&document, "nodes"); nodes != nullptr && nodes->is_array()) {
+    for (const Json& node : *nodes) {
+      const Json* skin_index = member(&node, "skin");
+      const Json* skin = element("skins", skin_index);
+      if (skin != nullptr && skin->is_object() && member(skin, "inverseBindMatrices") == nullptr) {
+        Fail(path, fmt::format("skin {} has no \"inverseBindMatrices\" (skins without them are "
+                               "not supported)",
+                               skin_index->get<uint64_t>()));
+      }
+    }
+  }
 
   // Every accessor within its buffer view (the glTF rule; assimp misses the accessor's own
   // byteOffset and reads past the end of the buffer).
