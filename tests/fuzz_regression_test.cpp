@@ -150,8 +150,21 @@ TEST(FuzzFinding, PlyElementCountBeyondTheFileIsRefused) {
 TEST(FuzzFinding, PlyNegativeListCountIsRefused) {
   // A vertex line ending "999...9-0.00": assimp read the list count -0 as 4294967295 and
   // reserved 32 GiB for it (fatal under AddressSanitizer, std::bad_alloc otherwise).
+  // Its first vertex line already ends before the list (the rule of the test below).
   const std::string message = ReplayFile("fuzz_mesh_ply", "list-in-vertex-element-huge-count.ply");
-  EXPECT_TRUE(Contains(message, "line 26: is not a valid PLY file: a list of element \"vertex\""))
+  EXPECT_TRUE(Contains(message,
+                       "line 14: is not a valid PLY file: an element \"vertex\" ends "
+                       "before its list"))
+      << message;
+}
+
+TEST(FuzzFinding, PlyLineEndingBeforeItsListIsRefused) {
+  // Vertex lines without the list's count: assimp read on into later lines, took a
+  // 90-digit number there for a count and reserved 15 GB (found by CI's 12 s run).
+  const std::string message = ReplayFile("fuzz_mesh_ply", "list-count-on-next-line.ply");
+  EXPECT_TRUE(Contains(message,
+                       "line 13: is not a valid PLY file: an element \"vertex\" ends "
+                       "before its list"))
       << message;
 }
 

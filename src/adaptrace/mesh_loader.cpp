@@ -397,7 +397,8 @@ void CheckGltf(const std::filesystem::path& path) {
 //  * an element declared twice (two "element vertex" lines): it sizes the vertex array by one
 //    declaration and fills it by the other, writing past its end.
 //  * in an ASCII body, a list count that is negative, beyond its count type or beyond its
-//    line: it reserves that many values first (a count of -0.00 asked for 32 GiB).
+//    line, or a line that ends before its list count: it reserves that many values first
+//    (a count of -0.00 asked for 32 GiB).
 namespace {
 struct PlyProperty {
   bool list = false;
@@ -446,8 +447,18 @@ void CheckPlyAsciiLists(const std::filesystem::path& path, std::istream& body,
         if (at > start) tokens.push_back(text.substr(start, at - start));
       }
       size_t next = 0;
-      for (const PlyProperty& property : element.properties) {
-        if (next >= tokens.size()) break;
+      for (size_t p = 0; p < element.properties.size(); ++p) {
+        const PlyProperty& property = element.properties[p];
+        if (next >= tokens.size()) {
+          // A line that ends before a list's count: assimp reads on into the next line and
+          // takes some later number for the count.
+          if (std::any_of(element.properties.begin() + p, element.properties.end(),
+                          [](const PlyProperty& q) { return q.list; }))
+            Fail(path, fmt::format("line {}: is not a valid PLY file: an element \"{}\" ends "
+                                   "before its list",
+                                   line_number, element.name));
+          break;
+        }
         const std::string_view token = tokens[next++];
         if (!property.list) continue;
         uint64_t count = 0;
