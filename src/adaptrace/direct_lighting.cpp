@@ -15,6 +15,15 @@ DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows
 }
 
 namespace {
+// Where a shadow ray towards a target of coordinates up to `target_scale` (its largest
+// absolute one) stops, as a fraction of the way: short of the target by a part of the way,
+// and far from the origin by at least the float spacing there, so the ray does not hit the
+// light it aims at. `inverse_distance` is 1 / |target - point|.
+inline float ShadowRayEnd(float target_scale, float inverse_distance) {
+  const float gap = kRayOffsetPerScale * target_scale * inverse_distance;
+  return std::min(kShadowRayEnd, 1.0f - gap);
+}
+
 // `inverse_distance` is 1 / |target - origin|, when the caller has it (or close to it).
 bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& target, float time,
              PixelCounts& counts, float inverse_distance = 0) {
@@ -22,19 +31,12 @@ bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& tar
   shadow.origin = origin;
   shadow.direction = target - origin;
   if (inverse_distance <= 0) inverse_distance = 1.0f / Length(shadow.direction);
-  // Short of the target by a part of the way, and far from the origin by at least the float
-  // spacing there, so the ray does not hit the light it aims at.
-  const float gap = kRayOffsetPerScale * MaxAbsComponent(target) * inverse_distance;
-  shadow.tmax = std::min(kShadowRayEnd, 1.0f - gap);
+  shadow.tmax = ShadowRayEnd(MaxAbsComponent(target), inverse_distance);
   shadow.time = time;
   ++counts.rays.shadow;
   return !accelerator.Occluded(shadow);
 }
 
-// Visible() from one origin to up to RayPacket::kSize targets (coordinate arrays) at once,
-// as one packet: visible[j] for the active lanes. inverse_distance[j] is Visible's argument
-// (null: each is worked out from its ray). Rays leaving one point for one light are as
-// coherent as rays get.
 // Lane `j` of `rays`: the shadow ray from `origin` to (x, y, z) as Visible() makes it, given
 // `inverse` = 1 / |target - point| (Visible's argument).
 inline void ShadowRayTo(RayPacket& rays, int j, const Vec3& origin, float time, float x, float y,
@@ -43,11 +45,14 @@ inline void ShadowRayTo(RayPacket& rays, int j, const Vec3& origin, float time, 
   rays.direction_x[j] = x - origin.x, rays.direction_y[j] = y - origin.y;
   rays.direction_z[j] = z - origin.z;
   const float scale = std::max(std::abs(x), std::max(std::abs(y), std::abs(z)));
-  const float gap = kRayOffsetPerScale * scale * inverse;
-  rays.tmin[j] = 0, rays.tmax[j] = std::min(kShadowRayEnd, 1.0f - gap);
+  rays.tmin[j] = 0, rays.tmax[j] = ShadowRayEnd(scale, inverse);
   rays.time[j] = time;
 }
 
+// Visible() from one origin to up to RayPacket::kSize targets (coordinate arrays) at once,
+// as one packet: visible[j] for the active lanes. inverse_distance[j] is Visible's argument
+// (null: each is worked out from its ray). Rays leaving one point for one light are as
+// coherent as rays get.
 void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float time, const float* tx,
                     const float* ty, const float* tz, const float* inverse_distance,
                     const bool* active, PixelCounts& counts, bool* visible) {
@@ -285,8 +290,7 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
     rays.direction_y[i] = target.y - rays.origin_y[i];
     rays.direction_z[i] = target.z - rays.origin_z[i];
     rays.tmin[i] = 0;
-    const float gap = kRayOffsetPerScale * target_scale * inverse_distance[i];
-    rays.tmax[i] = std::min(kShadowRayEnd, 1.0f - gap);
+    rays.tmax[i] = ShadowRayEnd(target_scale, inverse_distance[i]);
   }
   for (int i = 0; i < kLanes; ++i) {
     shoot[i] = i < count && active[i] && reaches[i];
