@@ -20,6 +20,9 @@
 //              share of raw Embree rays/s for the same rays (the issue asks >= 80%); shading
 //              (everything else: sampling, hit decoding, BRDFs, light sampling, counting) is
 //              100% minus that.
+//   raw single the same rays replayed with every query a single-ray call, packets too (the
+//              yardstick issue 2 names: a minimal loop with single-ray calls), and the
+//              renderer's rays/s as a share of it.
 //   error      relMSE and RMSE against a converged reference (the effect's uniform method,
 //              stratified for aa, at --reference-rays), cached like `adaptrace compare`'s.
 // A second table gives raw Embree Mrays/s by kind of query: the replayed closest-hit packets
@@ -106,13 +109,15 @@ Timing Fastest(int repeats, const std::function<void()>& run) {
   return best;
 }
 
-// Replays `log` once on `threads` threads (split in 1000ths, as the Google Benchmark does).
-void Replay(const Accelerator& accelerator, const Accelerator::RayLog& log,
-            tbb::task_arena& arena) {
+// Replays `log` once on `threads` threads (split in 1000ths, as the Google Benchmark does),
+// as logged or with every query a single ray.
+void Replay(const Accelerator& accelerator, const Accelerator::RayLog& log, tbb::task_arena& arena,
+            bool single_rays = false) {
   std::atomic<size_t> hits{0};
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10),
-                      [&](const auto& r) { hits += accelerator.Replay(log, r.begin(), r.end()); });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+      hits += accelerator.Replay(log, r.begin(), r.end(), single_rays);
+    });
   });
 }
 
@@ -201,7 +206,7 @@ struct EffectResult {
   int width = 0, height = 0;
   RayCounts rays;
   int threads = 1;
-  Timing render, replay;
+  Timing render, replay, replay_single;
   size_t logged_rays = 0;
   // Raw Embree Mrays/s of the replayed rays by kind.
   double packet_mrays_per_s = 0, closest_mrays_per_s = 0, occlusion_mrays_per_s = 0;
@@ -215,6 +220,10 @@ struct EffectResult {
   double render_mrays_per_s() const { return rays.total() / render.Seconds(threads) / 1e6; }
   double raw_mrays_per_s() const { return logged_rays / replay.Seconds(threads) / 1e6; }
   double embree_share() const { return replay.Seconds(threads) / render.Seconds(threads); }
+  double raw_single_mrays_per_s() const {
+    return logged_rays / replay_single.Seconds(threads) / 1e6;
+  }
+  double single_share() const { return replay_single.Seconds(threads) / render.Seconds(threads); }
 };
 
 struct Options {
@@ -266,6 +275,7 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
   for (int i = 0; i < o.repeats; ++i) {
     result.render.Keep(Time(render));
     result.replay.Keep(Time([&] { Replay(accelerator, log, arena); }));
+    result.replay_single.Keep(Time([&] { Replay(accelerator, log, arena, true); }));
   }
   result.rays = last->rays();
   {  // The same rays by kind: closest-hit packets, single closest hits, shadow rays.
@@ -345,9 +355,22 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
       "rays/s and shares from {}\n\n",
       o.rays, o.width, o.height, o.threads, o.repeats,
       o.threads == 1 ? "thread CPU time" : "wall time");
-  const std::vector<std::string> header = {
-      "effect",    "scene",   "wall s",      "cpu s",    "rays/px",   "camera", "shadow",
-      "refl+refr", "Mrays/s", "raw Mrays/s", "Embree %", "shading %", "relMSE", "RMSE"};
+  const std::vector<std::string> header = {"effect",
+                                           "scene",
+                                           "wall s",
+                                           "cpu s",
+                                           "rays/px",
+                                           "camera",
+                                           "shadow",
+                                           "refl+refr",
+                                           "Mrays/s",
+                                           "raw Mrays/s",
+                                           "Embree %",
+                                           "shading %",
+                                           "raw single Mrays/s",
+                                           "of single %",
+                                           "relMSE",
+                                           "RMSE"};
   row(header);
   rule(header.size());
   for (const EffectResult& r : results) {
@@ -360,7 +383,9 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
          fmt::format("{:.2f}", r.render_mrays_per_s()),
          replayed ? fmt::format("{:.2f}", r.raw_mrays_per_s()) : "-",
          replayed ? fmt::format("{:.0f}", 100 * r.embree_share()) : "-",
-         replayed ? fmt::format("{:.0f}", 100 * (1 - r.embree_share())) : "-", error(r, r.rel_mse),
+         replayed ? fmt::format("{:.0f}", 100 * (1 - r.embree_share())) : "-",
+         replayed ? fmt::format("{:.2f}", r.raw_single_mrays_per_s()) : "-",
+         replayed ? fmt::format("{:.0f}", 100 * r.single_share()) : "-", error(r, r.rel_mse),
          error(r, r.rmse)});
   }
   if (results.empty() || results[0].logged_rays == 0) return;

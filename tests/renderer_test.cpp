@@ -1,6 +1,8 @@
 #include <adaptrace/builtin_scenes.h>
+#include <adaptrace/integrator.h>
 #include <adaptrace/pixel_estimator.h>
 #include <adaptrace/renderer.h>
+#include <adaptrace/sample_streams.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -94,6 +96,49 @@ TEST(Renderer, OneRayPixelsEqualThePixelEstimatorWithItsStreams) {
         EXPECT_EQ(counts.rays.total(), result.film.rays(x, y).total()) << x << " " << y;
       }
     EXPECT_EQ(differing, 0) << (extras ? "with extras" : "default");
+  }
+}
+
+// Camera samples and bounces pass no derived stream to shading that does not draw (hard
+// shadows, mirror reflection; DrawsFromPaths). Shading with any stream must then give the
+// same bits, in a scene with every kind of surface; with sampled soft shadows it must not.
+TEST(Integrator, ShadingThatDoesNotDrawGivesTheSameBitsWhateverThePathStream) {
+  SceneDescription description = MakeBuiltinScene("default");
+  description.point_lights.push_back({{2.5f, 3.0f, 2.0f}, Rgb(6.0f)});
+  const int glass = description.AddMaterial(
+      {.name = "glass", .diffuse = Rgb(0.0f), .transmissive = Rgb(0.9f), .ior = 1.5f});
+  description.spheres.push_back({{0.2f, 0.45f, 1.8f}, 0.45f, glass});
+  description.materials[3].roughness = 0.2f;  // rough, but glossy is off: a mirror
+  description.image = {40, 30};
+  description.camera.aperture_radius = 0.1f;
+  const Scene scene(description);
+  for (const bool soft_shadows : {false, true}) {
+    RenderSettings settings;  // aa, motion and dof sample the camera ray, not the path
+    settings.aa = {Method::kUniform, 4};
+    settings.dof = {Method::kUniform, 4};
+    if (soft_shadows) settings.shadows = {Method::kUniform, 4};
+    const Integrator integrator(scene, settings);
+    EXPECT_EQ(integrator.DrawsFromPaths(), soft_shadows);
+    const PixelSampler sampler(settings);
+    int differing = 0, lit = 0;
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const PixelStreams pixel = sampler.Streams(PixelStream(3, x, y));
+        const Ray ray = scene.camera().GenerateRay(sampler.Sample(x, y, 0, pixel));
+        PixelCounts counts_a, counts_b;
+        const Rgb a = integrator.Li(ray, {}, pixel.Child(streams::kPath), counts_a);
+        const Rgb b = integrator.Li(ray, {}, RandomStream(), counts_b);
+        differing += std::memcmp(&a, &b, sizeof(Rgb)) != 0;
+        lit += Luminance(a) > 0;
+        if (!soft_shadows) {
+          EXPECT_EQ(counts_a.rays.total(), counts_b.rays.total());
+        }
+      }
+    EXPECT_GT(lit, 600);
+    if (soft_shadows)
+      EXPECT_GT(differing, 10) << "sampled shadows draw from the path stream";
+    else
+      EXPECT_EQ(differing, 0) << "something draws random numbers with shadows and glossy off";
   }
 }
 

@@ -36,13 +36,13 @@ Vec2 CosSinQuarterPi(float x) {
 Vec2 SampleUnitDisc(Vec2 u) {
   const float a = 2 * u.x - 1, b = 2 * u.y - 1;
   if (a == 0 && b == 0) return {0, 0};
-  if (std::abs(a) > std::abs(b)) {  // phi = pi/4 * b/a
-    const Vec2 cs = CosSinQuarterPi((kPi / 4) * (b / a));
-    return {a * cs.x, a * cs.y};
-  }
-  // phi = pi/2 - theta with theta = pi/4 * a/b: cos(phi) = sin(theta), sin(phi) = cos(theta)
-  const Vec2 cs = CosSinQuarterPi((kPi / 4) * (a / b));
-  return {b * cs.y, b * cs.x};
+  // |a| > |b|: radius a, phi = pi/4 * b/a. Otherwise radius b, phi = pi/2 - theta with
+  // theta = pi/4 * a/b, so cos(phi) = sin(theta) and sin(phi) = cos(theta). Selects, not
+  // branches: the side is a coin toss per sample, and mispredicting it showed in profiles.
+  const bool wide = std::abs(a) > std::abs(b);
+  const float radius = wide ? a : b;
+  const Vec2 cs = CosSinQuarterPi((kPi / 4) * ((wide ? b : a) / radius));
+  return {radius * (wide ? cs.x : cs.y), radius * (wide ? cs.y : cs.x)};
 }
 
 }  // namespace adaptrace

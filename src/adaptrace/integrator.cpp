@@ -18,7 +18,11 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
 }
 
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
-    : scene_(scene), settings_(settings), direct_(scene, settings.shadows) {}
+    : scene_(scene),
+      settings_(settings),
+      direct_(scene, settings.shadows),
+      draws_from_paths_(settings.shadows.method != Method::kOff ||
+                        settings.glossy.method != Method::kOff) {}
 
 Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& random,
                    PixelCounts& counts) const {
@@ -142,7 +146,7 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
   ++counts.rays.reflection;
   if (m.roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
   const PathState next{state.depth + 1, state.glossy_branched};
-  return m.reflective * Li(reflected, next, random.Child(streams::kBounce), counts);
+  return m.reflective * Li(reflected, next, Branch(random, streams::kBounce), counts);
 }
 
 Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
@@ -241,7 +245,8 @@ Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingP
   reflected.origin = OffsetRayOrigin(hit, facing, reflected.direction);
   reflected.time = ray.time;
   ++counts.rays.reflection;
-  radiance += Rgb(fresnel) * Li(reflected, next, random.Child(streams::kReflectionBranch), counts);
+  radiance +=
+      Rgb(fresnel) * Li(reflected, next, Branch(random, streams::kReflectionBranch), counts);
 
   if (const auto refracted = Refract(d, facing, eta); refracted && fresnel < 1) {
     Ray transmitted;
@@ -250,7 +255,7 @@ Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingP
     transmitted.time = ray.time;
     ++counts.rays.refraction;
     radiance += m.transmissive * (1 - fresnel) *
-                Li(transmitted, next, random.Child(streams::kRefractionBranch), counts);
+                Li(transmitted, next, Branch(random, streams::kRefractionBranch), counts);
   }
   return radiance;
 }

@@ -48,6 +48,11 @@ class Integrator {
 
   const RenderSettings& settings() const { return settings_; }
 
+  // Whether shading draws random numbers from the path streams it is given: only sampled
+  // soft shadows and glossy lobes do. When it does not, callers may pass any stream (deriving
+  // a stream per camera sample showed in profiles); a test checks that the image is the same.
+  bool DrawsFromPaths() const { return draws_from_paths_; }
+
  private:
   Rgb ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
                    const RandomStream& random, PixelCounts& counts) const;
@@ -68,9 +73,15 @@ class Integrator {
   Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
 
+  // A branch's stream: derived from `random` when shading draws, else `random` itself.
+  RandomStream Branch(const RandomStream& random, uint64_t tag) const {
+    return draws_from_paths_ ? random.Child(tag) : random;
+  }
+
   const Scene& scene_;
   RenderSettings settings_;
   DirectLighting direct_;
+  bool draws_from_paths_;
 };
 
 // Where a ray leaving a surface should start so it does not hit the surface it leaves:

@@ -6,6 +6,12 @@
 
 namespace adaptrace {
 
+namespace {
+// j mod n for the slot of an effect with n samples: usually j < n (the effect with the most
+// samples, or the first n), and then no integer division.
+int Slot(int j, int n) { return j < n ? j : j % n; }
+}  // namespace
+
 PixelSampler::PixelSampler(const RenderSettings& settings)
     : settings_(settings),
       samples_(std::max({Count(settings.aa), Count(settings.motion), Count(settings.dof)})) {}
@@ -22,12 +28,12 @@ Vec2 PixelSampler::FilmOffset(int j, const PixelStreams& pixel) const {
   const EffectSettings& aa = settings_.aa;
   switch (aa.method) {
     case Method::kUniform:
-      return pixel.film.Uniform2D(j % aa.rays);
+      return pixel.film.Uniform2D(Slot(j, aa.rays));
     case Method::kFum:
     case Method::kTum:
       return pixel.film.Uniform2D(j);
     case Method::kStratified:
-      return StratifiedSample(j % aa.rays, aa.rays, pixel.film.Uniform2D(j % aa.rays));
+      return StratifiedSample(Slot(j, aa.rays), aa.rays, pixel.film.Uniform2D(Slot(j, aa.rays)));
     default:
       return {0.5f, 0.5f};
   }
@@ -39,13 +45,13 @@ CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pix
   sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
   const EffectSettings& motion = settings_.motion;
   if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
-    sample.time = EvenTime(j % motion.rays, motion.rays);
+    sample.time = EvenTime(Slot(j, motion.rays), motion.rays);
   } else if (motion.method == Method::kJittered) {
-    const int slot = j % motion.rays;
+    const int slot = Slot(j, motion.rays);
     sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
   }
   if (settings_.dof.method == Method::kUniform)
-    sample.lens = pixel.lens.Uniform2D(j % settings_.dof.rays);
+    sample.lens = pixel.lens.Uniform2D(Slot(j, settings_.dof.rays));
   return sample;
 }
 

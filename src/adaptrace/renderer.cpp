@@ -105,7 +105,8 @@ class TileRenderer {
                 : PixelStreams{};
         scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
                                     b.rays[i]);
-        b.paths[i] = samples_randomly_ ? pixel.Child(streams::kPath) : RandomStream();
+        b.paths[i] =
+            estimator_.integrator().DrawsFromPaths() ? pixel.Child(streams::kPath) : RandomStream();
       }
       scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
       const SurfaceHit* hits[kPacket];
@@ -119,12 +120,12 @@ class TileRenderer {
       estimator_.integrator().ShadePacket(b.rays.data(), hits, count, b.paths.data(), counts,
                                           colours);
       // The packet's counts summed in 32 bits (a few rays per pixel), then into the totals.
-      PixelCounts packet_counts;
+      PixelCountsSum packet_counts;
       for (int i = 0; i < count; ++i) {
         film.Set(x_start + i, y, colours[i], b.counts[i]);
-        packet_counts += b.counts[i];
+        packet_counts.Add(b.counts[i]);
       }
-      totals += packet_counts;
+      totals += packet_counts.Sum();
     }
   }
 
