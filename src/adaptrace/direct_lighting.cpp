@@ -226,14 +226,8 @@ void DirectLighting::UniformShadowPacket(int index, const ShadingPoint* sp, cons
     for (int j = 0; j < n; ++j)
       sums += SampleSums(sp[i], light, block.target(j) - sp[i].point,
                          {block.inverse_distance[j], block.weight[j]}, !occluded[i][j], specular);
-    uint32_t point_rays = static_cast<uint32_t>(n);
-    if (sums.total_weight <= 0) {  // every sample below the horizon: as EstimateQuadLight
-      sums = SampleQuadLightPoint(index, sp[i],
-                                  QuadLightCentreAboveHorizon(light, sp[i].point, sp[i].normal),
-                                  false, *counts[i]);
-      ++point_rays;
-    }
-    counts[i]->effect(Effect::kShadows).AddPoint(point_rays, false);
+    const bool decided = DecideAboveHorizon(index, sp[i], sums, *counts[i]);
+    counts[i]->effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(n + decided), false);
     direct[i] += QuadLightRadiance(index, sp[i], sums);
   }
 }
@@ -373,16 +367,19 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
     default:
       AddUniformSamples(index, sp, random(), 0, shadows_.rays, false, estimate.sums, counts);
   }
-  // Every sample (or the centre) fell on the part of the light below the horizon, so they
-  // say nothing about the part above it: one more ray, to that part's centre, decides.
-  if (!estimate.umbra && estimate.sums.total_weight <= 0) {
-    const QuadLight& light = scene_.description().quad_lights[index];
-    estimate.sums = SampleQuadLightPoint(
-        index, sp, QuadLightCentreAboveHorizon(light, sp.point, sp.normal), false, counts);
-  }
+  if (!estimate.umbra) DecideAboveHorizon(index, sp, estimate.sums, counts);
   const int rays = static_cast<int>(counts.rays.shadow) - shadow_rays_before;
   counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(rays), estimate.refined);
   return estimate.umbra ? Rgb(0.0f) : QuadLightRadiance(index, sp, estimate.sums);
+}
+
+bool DirectLighting::DecideAboveHorizon(int index, const ShadingPoint& sp, LightSampleSums& sums,
+                                        PixelCounts& counts) const {
+  if (sums.total_weight > 0) return false;
+  const QuadLight& light = scene_.description().quad_lights[index];
+  sums = SampleQuadLightPoint(index, sp, QuadLightCentreAboveHorizon(light, sp.point, sp.normal),
+                              false, counts);
+  return true;
 }
 
 void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,

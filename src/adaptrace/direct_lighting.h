@@ -105,6 +105,11 @@ class DirectLighting {
                                PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
+  // When every sample (or the centre) fell on the part of the light below the horizon they
+  // say nothing about the part above it: one more ray, to that part's centre, replaces
+  // `sums`. Returns whether it shot that ray.
+  bool DecideAboveHorizon(int light, const ShadingPoint& sp, LightSampleSums& sums,
+                          PixelCounts& counts) const;
   // The uniform method's EstimateQuadLight with fewer than 8 rays at the active points of a
   // packet, added to direct: the points' shadow rays fill whole packets together.
   void UniformShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,

@@ -52,6 +52,11 @@ class Integrator {
   // soft shadows and glossy lobes do. When it does not, callers may pass any stream (deriving
   // a stream per camera sample showed in profiles); a test checks that the image is the same.
   bool DrawsFromPaths() const { return draws_from_paths_; }
+  // A path's stream for branch `tag` of `random`: derived when shading draws, else `random`
+  // itself (for camera samples, bounces and refraction branches alike).
+  RandomStream Branch(const RandomStream& random, uint64_t tag) const {
+    return draws_from_paths_ ? random.Child(tag) : random;
+  }
 
  private:
   Rgb ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathState& state,
@@ -72,11 +77,6 @@ class Integrator {
              const PathState& state, const RandomStream& random, PixelCounts& counts) const;
   Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
-
-  // A branch's stream: derived from `random` when shading draws, else `random` itself.
-  RandomStream Branch(const RandomStream& random, uint64_t tag) const {
-    return draws_from_paths_ ? random.Child(tag) : random;
-  }
 
   const Scene& scene_;
   RenderSettings settings_;

@@ -66,7 +66,7 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
     scene_.accelerator().IntersectPacket(rays, n, hits, found);
     for (int i = 0; i < n; ++i) {
       hit_of[i] = found[i] ? &hits[i] : nullptr;
-      paths[i] = integrator_.DrawsFromPaths() ? pixel.Child(path_ids[j0 + i]) : pixel.pixel;
+      paths[i] = integrator_.Branch(pixel.pixel, path_ids[j0 + i]);
     }
     if (n == 1) {  // a lone ray (SQM): the scalar path has no lanes to fill
       colours[j0] = integrator_.Shade(rays[0], hit_of[0], {}, paths[0], counts);

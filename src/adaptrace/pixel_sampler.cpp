@@ -32,8 +32,10 @@ Vec2 PixelSampler::FilmOffset(int j, const PixelStreams& pixel) const {
     case Method::kFum:
     case Method::kTum:
       return pixel.film.Uniform2D(j);
-    case Method::kStratified:
-      return StratifiedSample(Slot(j, aa.rays), aa.rays, pixel.film.Uniform2D(Slot(j, aa.rays)));
+    case Method::kStratified: {
+      const int slot = Slot(j, aa.rays);
+      return StratifiedSample(slot, aa.rays, pixel.film.Uniform2D(slot));
+    }
     default:
       return {0.5f, 0.5f};
   }

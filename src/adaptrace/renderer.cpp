@@ -105,8 +105,7 @@ class TileRenderer {
                 : PixelStreams{};
         scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
                                     b.rays[i]);
-        b.paths[i] =
-            estimator_.integrator().DrawsFromPaths() ? pixel.Child(streams::kPath) : RandomStream();
+        b.paths[i] = estimator_.integrator().Branch(pixel.pixel, streams::kPath);
       }
       scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
       const SurfaceHit* hits[kPacket];
