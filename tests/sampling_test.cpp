@@ -157,6 +157,59 @@ TEST_P(PhongLobe, CosineMomentsAndAzimuthMatchTheCosPowerDensity) {
 // Exponent 0 is the uniform hemisphere; 18 is roughness 0.3; 1000 a near mirror.
 INSTANTIATE_TEST_SUITE_P(Exponents, PhongLobe, ::testing::Values(0.0f, 1.0f, 18.0f, 1000.0f));
 
+// The lobe sampler's own exp2/log2 and sin/cos against libm in double precision, at the
+// edges of u (0, the smallest and largest floats the streams draw, the quarter turns) and
+// at random u, for exponents from the uniform hemisphere to the narrowest lobe roughness
+// gives (2e6). Within 2e-6, and for narrow lobes within 1e-4 of the sine of the lobe angle:
+// a cosine rounded to float and then 1 - cos^2 would miss that by percent.
+TEST(PhongLobe, SamplesMatchTheClosedFormInDoublePrecision) {
+  const Vec3 axis = Normalize(Vec3(-0.2f, 0.9f, 0.35f));
+  const Frame frame = Frame::FromNormal(axis);
+  std::vector<Vec2> u;
+  const float edges_x[] = {0.0f, 0x1p-24f, 1e-3f, 0.25f, 0.5f, 0.999f, 1.0f - 0x1p-24f};
+  const float edges_y[] = {0.0f,   0.125f, 0.25f,  0.375f,         0.5f,
+                           0.625f, 0.75f,  0.875f, 1.0f - 0x1p-24f};
+  for (float x : edges_x)
+    for (float y : edges_y) u.push_back({x, y});
+  const RandomStream random(7);
+  for (int k = 0; k < 2000; ++k) u.push_back(random.Uniform2D(k));
+  for (const float n : {0.0f, 1.0f, 18.0f, 1000.0f, GlossyExponent(1e-3f)}) {
+    std::vector<Vec3> w(u.size());
+    SamplePhongLobes(axis, n, u.data(), static_cast<int>(u.size()), w.data());
+    for (size_t i = 0; i < u.size(); ++i) {
+      const double cos_alpha = std::pow(double(u[i].x), 1.0 / (double(n) + 1));
+      const double sin_alpha = std::sqrt(1 - cos_alpha * cos_alpha);
+      const double phi = 2 * 3.14159265358979323846 * u[i].y;
+      const double local[3] = {sin_alpha * std::cos(phi), sin_alpha * std::sin(phi), cos_alpha};
+      const double expected[3] = {
+          frame.s.x * local[0] + frame.t.x * local[1] + frame.n.x * local[2],
+          frame.s.y * local[0] + frame.t.y * local[1] + frame.n.y * local[2],
+          frame.s.z * local[0] + frame.t.z * local[1] + frame.n.z * local[2]};
+      const double got[3] = {w[i].x, w[i].y, w[i].z};
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(got[c], expected[c], 2e-6 + (n > 100 ? 0 : 1e-4 * sin_alpha))
+            << "exponent " << n << ", u = (" << u[i].x << ", " << u[i].y << "), component " << c;
+    }
+  }
+}
+
+TEST(PhongLobe, OneSampleGivesTheBitsOfItsLaneInABatch) {
+  const Vec3 axis = Normalize(Vec3(0.6f, 0.1f, -0.8f));
+  const RandomStream random(3);
+  for (int count = 1; count <= 9; ++count) {
+    std::vector<Vec2> u(count);
+    for (int k = 0; k < count; ++k) u[k] = random.Uniform2D(100 * count + k);
+    std::vector<Vec3> batch(count);
+    SamplePhongLobes(axis, 40.0f, u.data(), count, batch.data());
+    for (int k = 0; k < count; ++k) {
+      const Vec3 one = SamplePhongLobe(axis, 40.0f, u[k]);
+      EXPECT_EQ(one.x, batch[k].x) << "lane " << k << " of " << count;
+      EXPECT_EQ(one.y, batch[k].y) << "lane " << k << " of " << count;
+      EXPECT_EQ(one.z, batch[k].z) << "lane " << k << " of " << count;
+    }
+  }
+}
+
 TEST(PhongLobe, GlossyExponentIsTwoOverRoughnessSquaredMinusTwo) {
   EXPECT_FLOAT_EQ(GlossyExponent(1.0f), 0.0f);
   EXPECT_FLOAT_EQ(GlossyExponent(0.5f), 6.0f);

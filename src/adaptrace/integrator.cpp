@@ -157,21 +157,23 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   const float exponent = GlossyExponent(m.roughness);
   const RandomStream lobe = random.Child(streams::kGlossy);
   const PathState next{state.depth + 1, true};
-  // Glossy ray k: lobe sample k, continuing on path stream kGlossyPath + k.
-  const auto make_ray = [&](int k) {
-    Ray reflected;
-    reflected.direction = SamplePhongLobe(mirror, exponent, lobe.Uniform2D(k));
+  // Glossy ray k goes along lobe sample k (streams::kGlossy) and continues on path stream
+  // kGlossyPath + k.
+  const auto make_ray = [&](Vec3 direction) {
     // A lobe sample below the surface is mirrored back above it: keeps the lobe's full
     // energy (the white furnace integrates to kr) without rejecting samples.
-    const float below = Dot(reflected.direction, face_normal);
-    if (below < 0) reflected.direction = reflected.direction - face_normal * (2 * below);
+    const float below = Dot(direction, face_normal);
+    if (below < 0) direction = direction - face_normal * (2 * below);
+    Ray reflected;
+    reflected.direction = direction;
     reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
     reflected.time = ray.time;
     ++counts.rays.reflection;
     return reflected;
   };
   if (state.glossy_branched)  // deeper: one ray, no branching
-    return m.reflective * Li(make_ray(0), next, random.Child(streams::kGlossyPath), counts);
+    return m.reflective * Li(make_ray(SamplePhongLobe(mirror, exponent, lobe.Uniform2D(0))), next,
+                             random.Child(streams::kGlossyPath), counts);
   // Rays [begin, end) into colours[0, end - begin): a point's lobe samples leave one origin
   // in nearby directions, so they are traced and shaded as packets.
   const auto trace = [&](int begin, int end, Rgb* colours) {
@@ -180,10 +182,14 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
                                          &counts, &counts, &counts, &counts};
     for (int k0 = begin; k0 < end; k0 += kLanes) {
       const int n = std::min(kLanes, end - k0);
+      Vec2 u[kLanes];
+      for (int j = 0; j < n; ++j) u[j] = lobe.Uniform2D(k0 + j);
+      Vec3 directions[kLanes];
+      SamplePhongLobes(mirror, exponent, u, n, directions);
       Ray rays[kLanes];
       RandomStream paths[kLanes];
       for (int j = 0; j < n; ++j) {
-        rays[j] = make_ray(k0 + j);
+        rays[j] = make_ray(directions[j]);
         paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
       }
       SurfaceHit hits[kLanes];

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace adaptrace {
 
 Vec2 StratifiedSample(int j, int n, Vec2 u) {
@@ -38,12 +42,131 @@ float GlossyExponent(float roughness) {
 }
 
 Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u) {
-  // Inverting the cdf of cos^n over the sphere: cos(alpha) = u^(1 / (n + 1)).
-  const float cos_alpha = std::pow(u.x, 1.0f / (exponent + 1.0f));
-  const float sin_alpha = std::sqrt(std::max(0.0f, 1.0f - cos_alpha * cos_alpha));
-  const float phi = 2.0f * kPi * u.y;
+  Vec3 direction;
+  SamplePhongLobes(axis, exponent, &u, 1, &direction);
+  return direction;
+}
+
+// Inverting the cdf of cos^n over the sphere: cos(alpha) = u^(1 / (n + 1)), and the azimuth
+// phi = 2 pi u'. In SSE the power is 2^(log2(u) / (n + 1)) with 2^y - 1 kept as such, so
+// that sin^2 = -(2^y - 1)(2^y + 1) keeps its digits for a narrow lobe (where 1 - cos^2
+// of a rounded cos would lose them), and phi is a quarter turn plus an angle within pi/4.
+#if defined(__SSE2__)
+namespace {
+
+__m128 Splat(float v) { return _mm_set1_ps(v); }
+__m128 Select(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+
+// log2(x) for finite x > 0 (normal), within about 1e-7 of its magnitude.
+__m128 Log2Lanes(__m128 x) {
+  const __m128i bits = _mm_castps_si128(x);
+  __m128i exponent = _mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127));
+  __m128 m = _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)),
+                                           _mm_set1_epi32(0x3f800000)));  // in [1, 2)
+  // Into [sqrt(1/2), sqrt(2)): t below stays within 0.172.
+  const __m128 high = _mm_cmpgt_ps(m, Splat(1.41421356f));
+  m = Select(high, _mm_mul_ps(m, Splat(0.5f)), m);
+  exponent = _mm_sub_epi32(exponent, _mm_castps_si128(high));  // high lanes are -1: one up
+  // ln(m) = 2 atanh(t) with t = (m - 1) / (m + 1).
+  const __m128 t = _mm_div_ps(_mm_sub_ps(m, Splat(1)), _mm_add_ps(m, Splat(1)));
+  const __m128 t2 = _mm_mul_ps(t, t);
+  __m128 series = _mm_add_ps(Splat(1.0f / 7), _mm_mul_ps(t2, Splat(1.0f / 9)));
+  series = _mm_add_ps(Splat(1.0f / 5), _mm_mul_ps(t2, series));
+  series = _mm_add_ps(Splat(1.0f / 3), _mm_mul_ps(t2, series));
+  series = _mm_add_ps(Splat(1), _mm_mul_ps(t2, series));
+  const __m128 ln_m = _mm_mul_ps(_mm_mul_ps(Splat(2), t), series);
+  return _mm_add_ps(_mm_cvtepi32_ps(exponent), _mm_mul_ps(ln_m, Splat(1.44269504f)));
+}
+
+// 2^y - 1 for y in [-126, 0], within about 1e-7 of 2^y: 2^k (e^x - 1) + (2^k - 1) with k
+// the nearest integer and x = (y - k) ln 2, exact in e^x - 1 when k = 0.
+__m128 Exp2Minus1Lanes(__m128 y) {
+  const __m128i k = _mm_cvtps_epi32(y);
+  const __m128 x = _mm_mul_ps(_mm_sub_ps(y, _mm_cvtepi32_ps(k)), Splat(0.693147181f));
+  __m128 series = _mm_add_ps(Splat(1.0f / 720), _mm_mul_ps(x, Splat(1.0f / 5040)));
+  series = _mm_add_ps(Splat(1.0f / 120), _mm_mul_ps(x, series));
+  series = _mm_add_ps(Splat(1.0f / 24), _mm_mul_ps(x, series));
+  series = _mm_add_ps(Splat(1.0f / 6), _mm_mul_ps(x, series));
+  series = _mm_add_ps(Splat(1.0f / 2), _mm_mul_ps(x, series));
+  series = _mm_add_ps(Splat(1), _mm_mul_ps(x, series));
+  const __m128 expm1_x = _mm_mul_ps(x, series);
+  const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(k, _mm_set1_epi32(127)), 23));
+  return _mm_add_ps(_mm_mul_ps(scale, expm1_x), _mm_sub_ps(scale, Splat(1)));
+}
+
+// cos and sin of 2 pi u for u in [0, 1): quarter turn q and theta in [-pi/4, pi/4).
+void CosSinTurnLanes(__m128 u, __m128* cos_out, __m128* sin_out) {
+  const __m128 quarters = _mm_add_ps(_mm_mul_ps(u, Splat(4)), Splat(0.5f));
+  const __m128i q = _mm_cvttps_epi32(quarters);  // 0..4, the nearest quarter turn
+  const __m128 theta =
+      _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(quarters, _mm_cvtepi32_ps(q)), Splat(0.5f)), Splat(kPi / 2));
+  const __m128 x2 = _mm_mul_ps(theta, theta);
+  __m128 c = _mm_add_ps(Splat(-1.0f / 720), _mm_mul_ps(x2, Splat(1.0f / 40320)));
+  c = _mm_add_ps(Splat(1.0f / 24), _mm_mul_ps(x2, c));
+  c = _mm_add_ps(Splat(-1.0f / 2), _mm_mul_ps(x2, c));
+  c = _mm_add_ps(Splat(1), _mm_mul_ps(x2, c));
+  __m128 s = _mm_add_ps(Splat(-1.0f / 5040), _mm_mul_ps(x2, Splat(1.0f / 362880)));
+  s = _mm_add_ps(Splat(1.0f / 120), _mm_mul_ps(x2, s));
+  s = _mm_add_ps(Splat(-1.0f / 6), _mm_mul_ps(x2, s));
+  s = _mm_mul_ps(theta, _mm_add_ps(Splat(1), _mm_mul_ps(x2, s)));
+  // Turn by q quarters: q odd swaps cos and sin; cos is negated for q = 1, 2 and sin for
+  // q = 2, 3.
+  const __m128 swap =
+      _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(q, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
+  const __m128 cos_sign =
+      _mm_castsi128_ps(_mm_slli_epi32(_mm_srli_epi32(_mm_add_epi32(q, _mm_set1_epi32(1)), 1), 31));
+  const __m128 sin_sign = _mm_castsi128_ps(_mm_slli_epi32(_mm_srli_epi32(q, 1), 31));
+  *cos_out = _mm_xor_ps(Select(swap, s, c), cos_sign);
+  *sin_out = _mm_xor_ps(Select(swap, c, s), sin_sign);
+}
+
+}  // namespace
+#endif
+
+void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count,
+                      Vec3* directions) {
   const Frame frame = Frame::FromNormal(axis);
-  return frame.ToWorld({sin_alpha * std::cos(phi), sin_alpha * std::sin(phi), cos_alpha});
+  const float inverse_power = 1.0f / (exponent + 1.0f);
+#if defined(__SSE2__)
+  for (int i0 = 0; i0 < count; i0 += 4) {
+    // Four lanes from i0; past `count` they repeat the last sample (and are not written).
+    const int i1 = std::min(i0 + 1, count - 1), i2 = std::min(i0 + 2, count - 1),
+              i3 = std::min(i0 + 3, count - 1);
+    const __m128 ux = _mm_setr_ps(u[i0].x, u[i1].x, u[i2].x, u[i3].x);
+    const __m128 uy = _mm_setr_ps(u[i0].y, u[i1].y, u[i2].y, u[i3].y);
+    // 2^y - 1 = cos(alpha) - 1; at u = 0 cos(alpha) is 0 (log2 would be -inf).
+    const __m128 zero = _mm_cmpeq_ps(ux, _mm_setzero_ps());
+    const __m128 cos_minus_1 = Select(
+        zero, Splat(-1),
+        Exp2Minus1Lanes(_mm_mul_ps(Log2Lanes(Select(zero, Splat(1), ux)), Splat(inverse_power))));
+    const __m128 cos_alpha = _mm_add_ps(Splat(1), cos_minus_1);
+    const __m128 sin2 =
+        _mm_mul_ps(_mm_sub_ps(_mm_setzero_ps(), cos_minus_1), _mm_add_ps(Splat(2), cos_minus_1));
+    const __m128 sin_alpha = _mm_sqrt_ps(_mm_max_ps(sin2, _mm_setzero_ps()));
+    __m128 cos_phi, sin_phi;
+    CosSinTurnLanes(uy, &cos_phi, &sin_phi);
+    const __m128 lx = _mm_mul_ps(sin_alpha, cos_phi), ly = _mm_mul_ps(sin_alpha, sin_phi);
+    const auto world = [&](float s, float t, float n) {
+      return _mm_add_ps(_mm_add_ps(_mm_mul_ps(Splat(s), lx), _mm_mul_ps(Splat(t), ly)),
+                        _mm_mul_ps(Splat(n), cos_alpha));
+    };
+    alignas(16) float x[4], y[4], z[4];
+    _mm_store_ps(x, world(frame.s.x, frame.t.x, frame.n.x));
+    _mm_store_ps(y, world(frame.s.y, frame.t.y, frame.n.y));
+    _mm_store_ps(z, world(frame.s.z, frame.t.z, frame.n.z));
+    for (int k = 0; k < 4 && i0 + k < count; ++k) directions[i0 + k] = {x[k], y[k], z[k]};
+  }
+#else
+  for (int i = 0; i < count; ++i) {
+    const float cos_alpha = std::pow(u[i].x, inverse_power);
+    const float sin_alpha = std::sqrt(std::max(0.0f, 1.0f - cos_alpha * cos_alpha));
+    const float phi = 2.0f * kPi * u[i].y;
+    directions[i] =
+        frame.ToWorld({sin_alpha * std::cos(phi), sin_alpha * std::sin(phi), cos_alpha});
+  }
+#endif
 }
 
 }  // namespace adaptrace

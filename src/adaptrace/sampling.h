@@ -27,5 +27,9 @@ float GlossyExponent(float roughness);
 // A direction around `axis` (unit) with density proportional to cos^exponent of the angle
 // to it: the normalised Phong lobe, importance-sampled.
 Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u);
+// The same for `count` samples around one axis: directions[i] from u[i]. Four at a time in
+// SSE, where libm's powf and sincosf were a fifth of a glossy render; SamplePhongLobe is
+// one lane of it, so the two give the same bits.
+void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count, Vec3* directions);
 
 }  // namespace adaptrace
