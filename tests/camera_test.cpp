@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace adaptrace {
 namespace {
@@ -49,6 +50,33 @@ TEST(Camera, ZeroApertureLensSampleEqualsPinhole) {
   EXPECT_EQ(a.origin, b.origin);
   EXPECT_EQ(a.direction, b.direction);
   EXPECT_EQ(b.time, 0.3f);
+}
+
+// A pixel's lens samples are made four at a time; one sample alone is a lane of that, and
+// a pinhole's batch is its rays one by one: the same bits either way, the disc centre too.
+TEST(Camera, RaysMadeTogetherHaveTheBitsOfRaysMadeAlone) {
+  CameraDescription d = LookDownMinusZ(50);
+  d.aperture_radius = 0.3f;
+  d.focus_distance = 5;
+  for (const float aperture : {0.3f, 0.0f}) {
+    d.aperture_radius = aperture;
+    const Camera camera(d, 64, 48);
+    for (int count = 1; count <= 9; ++count) {
+      std::vector<CameraSample> samples(count);
+      for (int k = 0; k < count; ++k)
+        samples[k] = {{3.5f * k, 47.0f - 5 * k}, {0.11f * k, 0.9f - 0.1f * k}, 0.1f * k};
+      samples[0].lens = {0.5f, 0.5f};  // the disc's centre
+      std::vector<Ray> batch(count);
+      camera.GenerateRays(samples.data(), count, batch.data());
+      for (int k = 0; k < count; ++k) {
+        const Ray alone = camera.GenerateRay(samples[k]);
+        EXPECT_EQ(alone.origin, batch[k].origin) << "lane " << k << " of " << count;
+        EXPECT_EQ(alone.direction, batch[k].direction) << "lane " << k << " of " << count;
+        EXPECT_EQ(alone.time, batch[k].time);
+        EXPECT_NEAR(Length(batch[k].direction), 1.0f, 1e-6f);
+      }
+    }
+  }
 }
 
 TEST(Camera, ThinLensRaysMeetOnThePlaneOfFocus) {

@@ -28,23 +28,30 @@ class Camera {
   // The same, written in place: camera rays are made in batches, and copying a returned ray
   // into the batch cost a store-forwarding stall per ray. Inline for the pinhole.
   void GenerateRay(const CameraSample& sample, Ray& ray) const {
+    if (aperture_radius_ > 0) return ThinLensRays(&sample, 1, &ray);
     const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
     const float ndc_y = 1.0f - 2.0f * sample.film.y / static_cast<float>(height_);
     const Vec3 direction = forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
     ray.tmin = 0;
     ray.tmax = std::numeric_limits<float>::infinity();
     ray.time = sample.time;
-    if (aperture_radius_ > 0) return ThinLens(direction, sample, ray);
     ray.origin = eye_;
     ray.direction = Normalize(direction);
+  }
+  // The rays through `count` samples (a pixel's), rays[i] through samples[i]: the same bits
+  // as GenerateRay one by one.
+  void GenerateRays(const CameraSample* samples, int count, Ray* rays) const {
+    if (aperture_radius_ > 0) return ThinLensRays(samples, count, rays);
+    for (int i = 0; i < count; ++i) GenerateRay(samples[i], rays[i]);
   }
   int width() const { return width_; }
   int height() const { return height_; }
 
  private:
-  // The origin and direction through the lens sample that meet the pinhole ray `direction`
-  // in focus.
-  void ThinLens(const Vec3& direction, const CameraSample& sample, Ray& ray) const;
+  // Rays through the lens samples that meet the pinhole rays of the film samples in focus.
+  // Four at a time in SSE: one by one, the disc map, square root and division of each ray
+  // were a tenth of a depth-of-field render. GenerateRay is one lane of it.
+  void ThinLensRays(const CameraSample* samples, int count, Ray* rays) const;
 
   Vec3 eye_;
   Vec3 right_, up_, forward_;       // orthonormal camera frame

@@ -62,7 +62,7 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
   static_assert(kPacket == 8);
   for (int j0 = 0; j0 < count; j0 += kPacket) {
     const int n = std::min(kPacket, count - j0);
-    for (int i = 0; i < n; ++i) scene_.camera().GenerateRay(samples[j0 + i], rays[i]);
+    scene_.camera().GenerateRays(samples + j0, n, rays);
     scene_.accelerator().IntersectPacket(rays, n, hits, found);
     for (int i = 0; i < n; ++i) {
       hit_of[i] = found[i] ? &hits[i] : nullptr;
