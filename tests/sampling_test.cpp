@@ -210,6 +210,26 @@ TEST(PhongLobe, OneSampleGivesTheBitsOfItsLaneInABatch) {
   }
 }
 
+TEST(PhongLobe, LanesWithLobesOfTheirOwnHaveTheBitsOfEachLobeAlone) {
+  const RandomStream random(11);
+  for (int count = 1; count <= 20; ++count) {
+    std::vector<Vec3> axes(count), batch(count);
+    std::vector<float> exponents(count);
+    std::vector<Vec2> u(count);
+    for (int k = 0; k < count; ++k) {
+      const Vec2 a = random.Uniform2D(1000 + k);
+      axes[k] = Normalize(Vec3(a.x - 0.5f, a.y - 0.5f, k % 3 == 0 ? -0.4f : 0.7f));
+      exponents[k] = k % 4 == 0 ? 0.0f : 3.0f * k * k;
+      u[k] = random.Uniform2D(k);
+    }
+    SamplePhongLobes(axes.data(), exponents.data(), u.data(), count, batch.data());
+    for (int k = 0; k < count; ++k) {
+      const Vec3 one = SamplePhongLobe(axes[k], exponents[k], u[k]);
+      EXPECT_EQ(one, batch[k]) << "lane " << k << " of " << count;
+    }
+  }
+}
+
 TEST(PhongLobe, GlossyExponentIsTwoOverRoughnessSquaredMinusTwo) {
   EXPECT_FLOAT_EQ(GlossyExponent(1.0f), 0.0f);
   EXPECT_FLOAT_EQ(GlossyExponent(0.5f), 6.0f);

@@ -17,6 +17,16 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
   return Dot(direction, face_normal) >= 0 ? hit.point + offset : hit.point - offset;
 }
 
+namespace {
+// A glossy ray below the surface mirrored back above it: keeps the lobe's full energy (the
+// white furnace integrates to kr) without rejecting samples.
+Vec3 AboveSurface(const Vec3& direction, const Vec3& face_normal) {
+  const float below = Dot(direction, face_normal);
+  return below < 0 ? direction - face_normal * (2 * below) : direction;
+}
+Vec3 MirrorDirection(const ShadingPoint& sp) { return Normalize(Reflect(-sp.wo, sp.normal)); }
+}  // namespace
+
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
     : scene_(scene),
       settings_(settings),
@@ -108,14 +118,80 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
   if (any_surface) {
     Rgb direct[kLanes];
     direct_.EstimatePacket(sp, surface, count, paths, counts, direct);
+    // Glossy continuations go on as a packet of their own (up to a depth); every other
+    // bounce lane by lane.
+    const bool gather = state.glossy_branched && state.depth < kPacketContinuationDepth;
+    int continuing[kLanes], continuing_count = 0;
     for (int i = 0; i < count; ++i) {
       if (!surface[i]) continue;
       colours[i] += direct[i];
+      if (gather && GlossyContinues(*sp[i].material, state)) {
+        continuing[continuing_count++] = i;
+        continue;
+      }
       AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], state, paths[i], *counts[i],
                   colours[i]);
     }
+    if (continuing_count > 0)
+      TraceGlossyContinuations(rays, sp, face_normal, continuing, continuing_count, paths, counts,
+                               state, colours);
   }
   for (int i = 0; i < count; ++i) colours[i] = Finite(colours[i], *counts[i]);
+}
+
+void Integrator::TracePacket(const Ray* rays, int count, const RandomStream* paths,
+                             PixelCounts* const* counts, Rgb* colours,
+                             const PathState& state) const {
+  if (count == 1) {  // a lone ray is cheaper as a single-ray query
+    colours[0] = Li(rays[0], state, paths[0], *counts[0]);
+    return;
+  }
+  constexpr int kLanes = Accelerator::kPacketSize;
+  SurfaceHit hits[kLanes];
+  bool found[kLanes];
+  scene_.accelerator().IntersectPacket(rays, count, hits, found);
+  const SurfaceHit* hit_of[kLanes];
+  for (int i = 0; i < count; ++i) hit_of[i] = found[i] ? &hits[i] : nullptr;
+  ShadePacket(rays, hit_of, count, paths, counts, colours, state);
+}
+
+bool Integrator::GlossyContinues(const Material& m, const PathState& state) const {
+  return state.glossy_branched && settings_.glossy.method != Method::kOff && m.roughness > 0 &&
+         IsMirror(m) && MaxComponent(m.transmissive) <= 0 &&
+         state.depth < scene_.description().max_depth;
+}
+
+void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* sp,
+                                          const Vec3* face_normal, const int* lanes, int count,
+                                          const RandomStream* paths, PixelCounts* const* counts,
+                                          const PathState& state, Rgb* colours) const {
+  constexpr int kLanes = Accelerator::kPacketSize;
+  // Lane by lane as Glossy's continuation: lobe sample 0, path stream kGlossyPath.
+  Vec3 axes[kLanes], directions[kLanes];
+  float exponents[kLanes] = {};
+  Vec2 u[kLanes];
+  for (int j = 0; j < count; ++j) {
+    const ShadingPoint& point = sp[lanes[j]];
+    axes[j] = MirrorDirection(point);
+    exponents[j] = GlossyExponent(point.material->roughness);
+    u[j] = paths[lanes[j]].Child(streams::kGlossy).Uniform2D(0);
+  }
+  SamplePhongLobes(axes, exponents, u, count, directions);
+  Ray next_rays[kLanes];
+  RandomStream next_paths[kLanes];
+  PixelCounts* next_counts[kLanes];
+  for (int j = 0; j < count; ++j) {
+    const int i = lanes[j];
+    next_rays[j].direction = AboveSurface(directions[j], face_normal[i]);
+    next_rays[j].origin = sp[i].origin;  // on the face normal's side, as the reflected ray
+    next_rays[j].time = rays[i].time;
+    next_paths[j] = paths[i].Child(streams::kGlossyPath);
+    next_counts[j] = counts[i];
+    ++counts[i]->rays.reflection;
+  }
+  Rgb seen[kLanes];
+  TracePacket(next_rays, count, next_paths, next_counts, seen, {state.depth + 1, true});
+  for (int j = 0; j < count; ++j) colours[lanes[j]] += sp[lanes[j]].material->reflective * seen[j];
 }
 
 void Integrator::AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
@@ -153,33 +229,27 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
                        const PathState& state, const RandomStream& random,
                        PixelCounts& counts) const {
   const Material& m = *sp.material;
-  const Vec3 mirror = Normalize(Reflect(-sp.wo, sp.normal));
+  const Vec3 mirror = MirrorDirection(sp);
   const float exponent = GlossyExponent(m.roughness);
   const RandomStream lobe = random.Child(streams::kGlossy);
-  const PathState next{state.depth + 1, true};
-  // Glossy ray k goes along lobe sample k (streams::kGlossy) and continues on path stream
-  // kGlossyPath + k.
-  const auto make_ray = [&](Vec3 direction) {
-    // A lobe sample below the surface is mirrored back above it: keeps the lobe's full
-    // energy (the white furnace integrates to kr) without rejecting samples.
-    const float below = Dot(direction, face_normal);
-    if (below < 0) direction = direction - face_normal * (2 * below);
+  // Glossy ray k goes along lobe sample k and continues on path stream kGlossyPath + k.
+  const auto make_ray = [&](const Vec3& direction) {
     Ray reflected;
-    reflected.direction = direction;
+    reflected.direction = AboveSurface(direction, face_normal);
     reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
     reflected.time = ray.time;
     ++counts.rays.reflection;
     return reflected;
   };
-  if (state.glossy_branched)  // deeper: one ray, no branching
-    return m.reflective * Li(make_ray(SamplePhongLobe(mirror, exponent, lobe.Uniform2D(0))), next,
-                             random.Child(streams::kGlossyPath), counts);
+  if (state.glossy_branched)  // deeper: one ray, no branching (GlossyContinues)
+    return m.reflective * Li(make_ray(SamplePhongLobe(mirror, exponent, lobe.Uniform2D(0))),
+                             {state.depth + 1, true}, random.Child(streams::kGlossyPath), counts);
   // Rays [begin, end) into colours[0, end - begin): a point's lobe samples leave one origin
   // in nearby directions, so they are traced and shaded as packets.
   const auto trace = [&](int begin, int end, Rgb* colours) {
     constexpr int kLanes = Accelerator::kPacketSize;
-    PixelCounts* const shared[kLanes] = {&counts, &counts, &counts, &counts,
-                                         &counts, &counts, &counts, &counts};
+    PixelCounts* shared[kLanes];
+    std::fill(shared, shared + kLanes, &counts);
     for (int k0 = begin; k0 < end; k0 += kLanes) {
       const int n = std::min(kLanes, end - k0);
       Vec2 u[kLanes];
@@ -192,12 +262,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
         rays[j] = make_ray(directions[j]);
         paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
       }
-      SurfaceHit hits[kLanes];
-      bool found[kLanes];
-      scene_.accelerator().IntersectPacket(rays, n, hits, found);
-      const SurfaceHit* hit_of[kLanes];
-      for (int j = 0; j < n; ++j) hit_of[j] = found[j] ? &hits[j] : nullptr;
-      ShadePacket(rays, hit_of, n, paths, shared, colours + (k0 - begin), next);
+      TracePacket(rays, n, paths, shared, colours + (k0 - begin), {state.depth + 1, true});
     }
   };
 

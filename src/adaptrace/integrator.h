@@ -46,6 +46,11 @@ class Integrator {
                    const RandomStream* paths, PixelCounts* const* counts, Rgb* colours,
                    const PathState& state = {}) const;
 
+  // Traces `count` <= Accelerator::kPacketSize rays as one packet and shades them
+  // (ShadePacket); a lone ray as a single-ray query, as Li.
+  void TracePacket(const Ray* rays, int count, const RandomStream* paths,
+                   PixelCounts* const* counts, Rgb* colours, const PathState& state = {}) const;
+
   const RenderSettings& settings() const { return settings_; }
 
   // Whether shading draws random numbers from the path streams it is given: only sampled
@@ -75,8 +80,22 @@ class Integrator {
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
   Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
              const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  // Whether a surface of material `m` met at `state` reflects one glossy ray, the path's
+  // continuation, rather than branching or stopping: the path already branched at a glossy
+  // point (and the surface is glossy, opaque and within max_depth).
+  bool GlossyContinues(const Material& m, const PathState& state) const;
+  // The continuations of a packet's lanes lanes[0, count) (GlossyContinues), traced as a
+  // packet of their own; each lane's colour gains kr times what its ray sees.
+  void TraceGlossyContinuations(const Ray* rays, const ShadingPoint* sp, const Vec3* face_normal,
+                                const int* lanes, int count, const RandomStream* paths,
+                                PixelCounts* const* counts, const PathState& state,
+                                Rgb* colours) const;
   Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+
+  // Packets of glossy continuations stop at this depth and go on lane by lane: each level
+  // of a packet's recursion holds a few kilobytes of stack, and max_depth may be 1000.
+  static constexpr int kPacketContinuationDepth = 8;
 
   const Scene& scene_;
   RenderSettings settings_;

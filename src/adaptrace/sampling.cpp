@@ -51,6 +51,10 @@ Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u) {
 // phi = 2 pi u'. In SSE the power is 2^(log2(u) / (n + 1)) with 2^y - 1 kept as such, so
 // that sin^2 = -(2^y - 1)(2^y + 1) keeps its digits for a narrow lobe (where 1 - cos^2
 // of a rounded cos would lose them), and phi is a quarter turn plus an angle within pi/4.
+namespace {
+constexpr int kMaxLobesPerCall = 16;  // per-lane lobes: frames made this many at a time
+}  // namespace
+
 #if defined(__SSE2__)
 namespace {
 
@@ -125,22 +129,28 @@ void CosSinTurnLanes(__m128 u, __m128* cos_out, __m128* sin_out) {
 }  // namespace
 #endif
 
-void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count,
-                      Vec3* directions) {
-  const Frame frame = Frame::FromNormal(axis);
-  const float inverse_power = 1.0f / (exponent + 1.0f);
+namespace {
+// Lobe sample i around frame_of(i) with power inverse_power_of(i) = 1 / (exponent + 1).
+template <class FrameOf, class InversePowerOf>
+void SampleLobes(const FrameOf& frame_of, const InversePowerOf& inverse_power_of, const Vec2* u,
+                 int count, Vec3* directions) {
 #if defined(__SSE2__)
   for (int i0 = 0; i0 < count; i0 += 4) {
     // Four lanes from i0; past `count` they repeat the last sample (and are not written).
-    const int i1 = std::min(i0 + 1, count - 1), i2 = std::min(i0 + 2, count - 1),
-              i3 = std::min(i0 + 3, count - 1);
-    const __m128 ux = _mm_setr_ps(u[i0].x, u[i1].x, u[i2].x, u[i3].x);
-    const __m128 uy = _mm_setr_ps(u[i0].y, u[i1].y, u[i2].y, u[i3].y);
+    const int lane[4] = {i0, std::min(i0 + 1, count - 1), std::min(i0 + 2, count - 1),
+                         std::min(i0 + 3, count - 1)};
+    const auto load = [&](const auto& value_of) {
+      return _mm_setr_ps(value_of(lane[0]), value_of(lane[1]), value_of(lane[2]),
+                         value_of(lane[3]));
+    };
+    const __m128 ux = load([&](int i) { return u[i].x; });
+    const __m128 uy = load([&](int i) { return u[i].y; });
     // 2^y - 1 = cos(alpha) - 1; at u = 0 cos(alpha) is 0 (log2 would be -inf).
     const __m128 zero = _mm_cmpeq_ps(ux, _mm_setzero_ps());
-    const __m128 cos_minus_1 = Select(
-        zero, Splat(-1),
-        Exp2Minus1Lanes(_mm_mul_ps(Log2Lanes(Select(zero, Splat(1), ux)), Splat(inverse_power))));
+    const __m128 cos_minus_1 =
+        Select(zero, Splat(-1),
+               Exp2Minus1Lanes(_mm_mul_ps(Log2Lanes(Select(zero, Splat(1), ux)),
+                                          load([&](int i) { return inverse_power_of(i); }))));
     const __m128 cos_alpha = _mm_add_ps(Splat(1), cos_minus_1);
     const __m128 sin2 =
         _mm_mul_ps(_mm_sub_ps(_mm_setzero_ps(), cos_minus_1), _mm_add_ps(Splat(2), cos_minus_1));
@@ -148,25 +158,51 @@ void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count
     __m128 cos_phi, sin_phi;
     CosSinTurnLanes(uy, &cos_phi, &sin_phi);
     const __m128 lx = _mm_mul_ps(sin_alpha, cos_phi), ly = _mm_mul_ps(sin_alpha, sin_phi);
-    const auto world = [&](float s, float t, float n) {
-      return _mm_add_ps(_mm_add_ps(_mm_mul_ps(Splat(s), lx), _mm_mul_ps(Splat(t), ly)),
-                        _mm_mul_ps(Splat(n), cos_alpha));
-    };
-    alignas(16) float x[4], y[4], z[4];
-    _mm_store_ps(x, world(frame.s.x, frame.t.x, frame.n.x));
-    _mm_store_ps(y, world(frame.s.y, frame.t.y, frame.n.y));
-    _mm_store_ps(z, world(frame.s.z, frame.t.z, frame.n.z));
-    for (int k = 0; k < 4 && i0 + k < count; ++k) directions[i0 + k] = {x[k], y[k], z[k]};
+    alignas(16) float world[3][4];
+    for (int c = 0; c < 3; ++c) {
+      const __m128 s = load([&](int i) { return frame_of(i).s[c]; });
+      const __m128 t = load([&](int i) { return frame_of(i).t[c]; });
+      const __m128 n = load([&](int i) { return frame_of(i).n[c]; });
+      _mm_store_ps(world[c], _mm_add_ps(_mm_add_ps(_mm_mul_ps(s, lx), _mm_mul_ps(t, ly)),
+                                        _mm_mul_ps(n, cos_alpha)));
+    }
+    for (int k = 0; k < 4 && i0 + k < count; ++k)
+      directions[i0 + k] = {world[0][k], world[1][k], world[2][k]};
   }
 #else
   for (int i = 0; i < count; ++i) {
-    const float cos_alpha = std::pow(u[i].x, inverse_power);
+    const float cos_alpha = std::pow(u[i].x, inverse_power_of(i));
     const float sin_alpha = std::sqrt(std::max(0.0f, 1.0f - cos_alpha * cos_alpha));
     const float phi = 2.0f * kPi * u[i].y;
     directions[i] =
-        frame.ToWorld({sin_alpha * std::cos(phi), sin_alpha * std::sin(phi), cos_alpha});
+        frame_of(i).ToWorld({sin_alpha * std::cos(phi), sin_alpha * std::sin(phi), cos_alpha});
   }
 #endif
+}
+}  // namespace
+
+void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count,
+                      Vec3* directions) {
+  const Frame frame = Frame::FromNormal(axis);
+  const float inverse_power = 1.0f / (exponent + 1.0f);
+  SampleLobes([&](int) -> const Frame& { return frame; }, [&](int) { return inverse_power; }, u,
+              count, directions);
+}
+
+void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, int count,
+                      Vec3* directions) {
+  // Frames and powers as the one-lobe form makes them, so each lane has its bits.
+  Frame frames[kMaxLobesPerCall];
+  float inverse_powers[kMaxLobesPerCall];
+  for (int i0 = 0; i0 < count; i0 += kMaxLobesPerCall) {
+    const int n = std::min(kMaxLobesPerCall, count - i0);
+    for (int i = 0; i < n; ++i) {
+      frames[i] = Frame::FromNormal(axes[i0 + i]);
+      inverse_powers[i] = 1.0f / (exponents[i0 + i] + 1.0f);
+    }
+    SampleLobes([&](int i) -> const Frame& { return frames[i]; },
+                [&](int i) { return inverse_powers[i]; }, u + i0, n, directions + i0);
+  }
 }
 
 }  // namespace adaptrace

@@ -31,5 +31,9 @@ Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u);
 // SSE, where libm's powf and sincosf were a fifth of a glossy render; SamplePhongLobe is
 // one lane of it, so the two give the same bits.
 void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count, Vec3* directions);
+// Sample i around axes[i] with exponents[i]: lanes with lobes of their own (a packet's
+// glossy paths), each with the bits SamplePhongLobe gives it.
+void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, int count,
+                      Vec3* directions);
 
 }  // namespace adaptrace
