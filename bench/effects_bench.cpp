@@ -29,7 +29,10 @@
 // (camera rays, glossy lobe samples), single closest-hit rays, shadow rays (packets and
 // single), and incoherent rays (random origins in the scene's
 // bounds, random directions for closest hit, random segments inside the bounds for
-// occlusion), traced one at a time: the baseline for "incoherent rays are slower".
+// occlusion), traced one at a time: the baseline for "incoherent rays are slower". "random
+// mix" is the rate of the render's own rays at those incoherent rates (closest-hit rays at the
+// random closest rate, shadow rays at the random occlusion rate), and the render's rays/s as
+// a share of it: the yardstick for effects whose rays are incoherent (glossy lobes).
 //
 // Threads default to 1 so the numbers are per core. Only the render is timed in `render`;
 // recording, replays and the reference are outside it.
@@ -224,6 +227,14 @@ struct EffectResult {
     return logged_rays / replay_single.Seconds(threads) / 1e6;
   }
   double single_share() const { return replay_single.Seconds(threads) / render.Seconds(threads); }
+  // The render's rays as if each were incoherent: closest-hit rays (camera, reflection,
+  // refraction) at the random closest-hit rate, shadow rays at the random occlusion rate.
+  double incoherent_mix_mrays_per_s() const {
+    const double closest = static_cast<double>(rays.camera + rays.reflection + rays.refraction);
+    const double seconds = closest / incoherent.closest_mrays_per_s +
+                           static_cast<double>(rays.shadow) / incoherent.occlusion_mrays_per_s;
+    return static_cast<double>(rays.total()) / seconds;
+  }
 };
 
 struct Options {
@@ -396,7 +407,7 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
       o.threads, o.incoherent_rays);
   const std::vector<std::string> kinds = {"effect",         "scene",        "closest packets",
                                           "single closest", "shadow occl.", "random closest",
-                                          "random occl."};
+                                          "random occl.",   "random mix",   "render of mix %"};
   widths.clear();
   row(kinds);
   rule(kinds.size());
@@ -410,7 +421,9 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
          fmt::format("{:.2f} ({:.0f}%)", r.incoherent.closest_mrays_per_s,
                      100 * r.incoherent.closest_hit_share),
          fmt::format("{:.2f} ({:.0f}%)", r.incoherent.occlusion_mrays_per_s,
-                     100 * r.incoherent.occluded_share)});
+                     100 * r.incoherent.occluded_share),
+         fmt::format("{:.2f}", r.incoherent_mix_mrays_per_s()),
+         fmt::format("{:.0f}", 100 * r.render_mrays_per_s() / r.incoherent_mix_mrays_per_s())});
 
   fmt::print("\n");
   for (const EffectResult& r : results) {
