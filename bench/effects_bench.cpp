@@ -14,7 +14,10 @@
 //   raw Embree the same rays, recorded during one extra one-thread render with
 //              Accelerator::SetThreadRayLog and replayed with no shading, the same calls
 //              (packets as 8-wide packets, single rays one at a time), on --threads threads.
-//              Renders and replays alternate, so both see the same load.
+//              Renders, replays and the incoherent rays below alternate; every share is
+//              the median over the repeats of the ratio of runs made back to back (this
+//              host's speed drifts by tens of percent over seconds, which a ratio of two
+//              fastest runs made apart would take in).
 //   Embree %   replay time / render time: the share of the render spent in Embree (ray
 //              setup included, hit decoding not). It is also the renderer's rays/s as a
 //              share of raw Embree rays/s for the same rays (the issue asks >= 80%); shading
@@ -159,49 +162,70 @@ struct IncoherentRates {
   double closest_hit_share = 0, occluded_share = 0;
 };
 
-IncoherentRates MeasureIncoherent(const Scene& scene, int count, int threads, int repeats) {
-  const Box box = SceneBounds(scene.description());
-  const RandomStream random(0x1c0e7e47);
-  const auto point = [&](int i, uint32_t dimension) {
-    return Vec3(box.lo.x + (box.hi.x - box.lo.x) * random.Uniform(i, dimension),
-                box.lo.y + (box.hi.y - box.lo.y) * random.Uniform(i, dimension + 1),
-                box.lo.z + (box.hi.z - box.lo.z) * random.Uniform(i, dimension + 2));
-  };
-  std::vector<Ray> closest(count), segments(count);
-  for (int i = 0; i < count; ++i) {
-    const float z = 1 - 2 * random.Uniform(i, 3), phi = 2 * kPi * random.Uniform(i, 4);
-    const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-    closest[i].origin = point(i, 0);
-    closest[i].direction = Vec3(r * std::cos(phi), r * std::sin(phi), z);
-    closest[i].time = random.Uniform(i, 5);
-    segments[i].origin = point(i, 6);
-    segments[i].direction = point(i, 9) - segments[i].origin;  // t in (0, 1) spans it
-    segments[i].tmax = 1;
-    segments[i].time = closest[i].time;
+// The random rays, made once, and one timed trace of each kind.
+class IncoherentRays {
+ public:
+  IncoherentRays(const Scene& scene, int count) : accelerator_(scene.accelerator()) {
+    const Box box = SceneBounds(scene.description());
+    const RandomStream random(0x1c0e7e47);
+    const auto point = [&](int i, uint32_t dimension) {
+      return Vec3(box.lo.x + (box.hi.x - box.lo.x) * random.Uniform(i, dimension),
+                  box.lo.y + (box.hi.y - box.lo.y) * random.Uniform(i, dimension + 1),
+                  box.lo.z + (box.hi.z - box.lo.z) * random.Uniform(i, dimension + 2));
+    };
+    closest_.resize(count), segments_.resize(count);
+    for (int i = 0; i < count; ++i) {
+      const float z = 1 - 2 * random.Uniform(i, 3), phi = 2 * kPi * random.Uniform(i, 4);
+      const float r = std::sqrt(std::max(0.0f, 1 - z * z));
+      closest_[i].origin = point(i, 0);
+      closest_[i].direction = Vec3(r * std::cos(phi), r * std::sin(phi), z);
+      closest_[i].time = random.Uniform(i, 5);
+      segments_[i].origin = point(i, 6);
+      segments_[i].direction = point(i, 9) - segments_[i].origin;  // t in (0, 1) spans it
+      segments_[i].tmax = 1;
+      segments_[i].time = closest_[i].time;
+    }
   }
-  const Accelerator& accelerator = scene.accelerator();
-  tbb::task_arena arena(threads);
-  const auto trace = [&](const std::vector<Ray>& rays, bool occlusion, size_t* hits) {
+
+  IncoherentRates Measure(tbb::task_arena& arena, int threads) const {
+    IncoherentRates rates;
+    size_t hits = 0;
+    const double count = static_cast<double>(closest_.size());
+    rates.closest_mrays_per_s =
+        count / Time([&] { hits = Trace(closest_, false, arena); }).Seconds(threads) / 1e6;
+    rates.closest_hit_share = static_cast<double>(hits) / count;
+    rates.occlusion_mrays_per_s =
+        count / Time([&] { hits = Trace(segments_, true, arena); }).Seconds(threads) / 1e6;
+    rates.occluded_share = static_cast<double>(hits) / count;
+    return rates;
+  }
+
+ private:
+  size_t Trace(const std::vector<Ray>& rays, bool occlusion, tbb::task_arena& arena) const {
     std::atomic<size_t> total{0};
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 4096), [&](const auto& r) {
         size_t n = 0;
         for (size_t i = r.begin(); i != r.end(); ++i)
-          n += occlusion ? accelerator.OccludedRaw(rays[i]) : accelerator.IntersectRaw(rays[i]);
+          n += occlusion ? accelerator_.OccludedRaw(rays[i]) : accelerator_.IntersectRaw(rays[i]);
         total += n;
       });
     });
-    *hits = total.load();
-  };
-  IncoherentRates rates;
-  size_t hits = 0;
-  rates.closest_mrays_per_s =
-      count / Fastest(repeats, [&] { trace(closest, false, &hits); }).Seconds(threads) / 1e6;
-  rates.closest_hit_share = static_cast<double>(hits) / count;
-  rates.occlusion_mrays_per_s =
-      count / Fastest(repeats, [&] { trace(segments, true, &hits); }).Seconds(threads) / 1e6;
-  rates.occluded_share = static_cast<double>(hits) / count;
-  return rates;
+    return total.load();
+  }
+
+  const Accelerator& accelerator_;
+  std::vector<Ray> closest_, segments_;
+};
+
+// The median of a run's paired ratios: on a shared host whose speed drifts by tens of
+// percent over seconds, a ratio of two runs made back to back is steadier than a ratio of
+// two fastest runs made apart.
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
 struct EffectResult {
@@ -214,7 +238,10 @@ struct EffectResult {
   // Raw Embree Mrays/s of the replayed rays by kind.
   double packet_mrays_per_s = 0, closest_mrays_per_s = 0, occlusion_mrays_per_s = 0;
   size_t packet_rays = 0, closest_rays = 0, occlusion_rays = 0;
-  IncoherentRates incoherent;
+  IncoherentRates incoherent;  // the fastest of the repeats, kind by kind
+  // Per repeat, from runs made back to back: replay time / render time (the same calls and
+  // single rays), and the render's rays/s / the random mix's.
+  std::vector<double> embree_shares, single_shares, mix_shares;
   bool has_error = false;
   double rel_mse = 0, rmse = 0;
   std::string reference_note;
@@ -222,17 +249,19 @@ struct EffectResult {
   double pixels() const { return static_cast<double>(width) * height; }
   double render_mrays_per_s() const { return rays.total() / render.Seconds(threads) / 1e6; }
   double raw_mrays_per_s() const { return logged_rays / replay.Seconds(threads) / 1e6; }
-  double embree_share() const { return replay.Seconds(threads) / render.Seconds(threads); }
+  double embree_share() const { return Median(embree_shares); }
   double raw_single_mrays_per_s() const {
     return logged_rays / replay_single.Seconds(threads) / 1e6;
   }
-  double single_share() const { return replay_single.Seconds(threads) / render.Seconds(threads); }
+  double single_share() const { return Median(single_shares); }
+  double mix_share() const { return Median(mix_shares); }
+  double incoherent_mix_mrays_per_s() const { return MixMraysPerS(incoherent); }
   // The render's rays as if each were incoherent: closest-hit rays (camera, reflection,
   // refraction) at the random closest-hit rate, shadow rays at the random occlusion rate.
-  double incoherent_mix_mrays_per_s() const {
+  double MixMraysPerS(const IncoherentRates& rates) const {
     const double closest = static_cast<double>(rays.camera + rays.reflection + rays.refraction);
-    const double seconds = closest / incoherent.closest_mrays_per_s +
-                           static_cast<double>(rays.shadow) / incoherent.occlusion_mrays_per_s;
+    const double seconds = closest / rates.closest_mrays_per_s +
+                           static_cast<double>(rays.shadow) / rates.occlusion_mrays_per_s;
     return static_cast<double>(rays.total()) / seconds;
   }
 };
@@ -281,14 +310,28 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     Accelerator::SetThreadRayLog(nullptr);
   }
   result.logged_rays = log.size();
-  // Renders and replays alternate, so both see the same machine load.
+  // Renders, replays and incoherent rays alternate, so each ratio compares runs made under
+  // the same machine load.
   tbb::task_arena arena(o.threads);
+  const IncoherentRays incoherent(scene, o.incoherent_rays);
   for (int i = 0; i < o.repeats; ++i) {
-    result.render.Keep(Time(render));
-    result.replay.Keep(Time([&] { Replay(accelerator, log, arena); }));
-    result.replay_single.Keep(Time([&] { Replay(accelerator, log, arena, true); }));
+    const Timing rendered = Time(render);
+    const Timing replayed = Time([&] { Replay(accelerator, log, arena); });
+    const Timing single = Time([&] { Replay(accelerator, log, arena, true); });
+    const IncoherentRates rates = incoherent.Measure(arena, o.threads);
+    result.render.Keep(rendered), result.replay.Keep(replayed), result.replay_single.Keep(single);
+    result.rays = last->rays();
+    const double render_seconds = rendered.Seconds(o.threads);
+    result.embree_shares.push_back(replayed.Seconds(o.threads) / render_seconds);
+    result.single_shares.push_back(single.Seconds(o.threads) / render_seconds);
+    result.mix_shares.push_back(static_cast<double>(result.rays.total()) / render_seconds / 1e6 /
+                                result.MixMraysPerS(rates));
+    IncoherentRates& best = result.incoherent;
+    best.closest_hit_share = rates.closest_hit_share;
+    best.occluded_share = rates.occluded_share;
+    best.closest_mrays_per_s = std::max(best.closest_mrays_per_s, rates.closest_mrays_per_s);
+    best.occlusion_mrays_per_s = std::max(best.occlusion_mrays_per_s, rates.occlusion_mrays_per_s);
   }
-  result.rays = last->rays();
   {  // The same rays by kind: closest-hit packets, single closest hits, shadow rays.
     Accelerator::RayLog part;
     const auto replay_part = [&](size_t* rays) {
@@ -307,7 +350,6 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
     part.occlusion_packets = std::move(log.occlusion_packets);
     result.occlusion_mrays_per_s = replay_part(&result.occlusion_rays);
   }
-  result.incoherent = MeasureIncoherent(scene, o.incoherent_rays, o.threads, o.repeats);
 
   if (!o.no_error) {
     RenderOptions reference_options = options;
@@ -362,8 +404,8 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
   };
 
   fmt::print(
-      "\nRender vs raw Embree, uniform {} rays, {}x{}, {} thread(s), fastest of {}; "
-      "rays/s and shares from {}\n\n",
+      "\nRender vs raw Embree, uniform {} rays, {}x{}, {} thread(s), times the fastest of {}, "
+      "shares the median of as many back-to-back pairs; from {}\n\n",
       o.rays, o.width, o.height, o.threads, o.repeats,
       o.threads == 1 ? "thread CPU time" : "wall time");
   const std::vector<std::string> header = {"effect",
@@ -423,7 +465,7 @@ void PrintTables(const std::vector<EffectResult>& results, const Options& o) {
          fmt::format("{:.2f} ({:.0f}%)", r.incoherent.occlusion_mrays_per_s,
                      100 * r.incoherent.occluded_share),
          fmt::format("{:.2f}", r.incoherent_mix_mrays_per_s()),
-         fmt::format("{:.0f}", 100 * r.render_mrays_per_s() / r.incoherent_mix_mrays_per_s())});
+         fmt::format("{:.0f}", 100 * r.mix_share())});
 
   fmt::print("\n");
   for (const EffectResult& r : results) {
