@@ -374,6 +374,10 @@ TEST(UnoccludedQuadLight, LightCutByTheHorizonIsExactEvenWhenNoSampleIsAboveIt) 
   PixelCounts counts;
   EXPECT_FLOAT_EQ(hard.Estimate(sp, RandomStream(1), counts).x, exact.x)
       << "light centre below the horizon, rest of the light above it";
+  // With one ray, aimed at the part above the horizon: a ray to the centre below it could
+  // not change the estimate.
+  EXPECT_EQ(counts.rays.shadow, 1u);
+  EXPECT_EQ(counts.effect(Effect::kShadows).rays, 1u);
 }
 
 class Penumbra : public ::testing::TestWithParam<ShadingCase> {};

@@ -286,13 +286,26 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
     rays.tmin[i] = 0;
     rays.tmax[i] = ShadowRayEnd(target_scale, inverse_distance[i]);
   }
+  // Where the centre is below the horizon the ray aims at the centre of the part above it
+  // (HardShadowTarget), in the same packet.
+  bool below_horizon[kLanes] = {};
+  Vec3 above_target[kLanes];
   for (int i = 0; i < kLanes; ++i) {
     shoot[i] = i < count && active[i] && reaches[i];
     if (!shoot[i]) continue;
-    if (!(weight[i] > 0)) {  // the centre is below the horizon
-      direct[i] += EstimateQuadLight(index, sp[i], paths[i], *counts[i]);
-      shoot[i] = false;
-      continue;
+    if (!(weight[i] > 0)) {
+      above_target[i] = QuadLightCentreAboveHorizon(light, sp[i].point, sp[i].normal);
+      const SampleGeometry geometry =
+          LightSampleGeometry(above_target[i] - sp[i].point, sp[i].normal, corners.unit_normal);
+      if (!(geometry.weight > 0)) {  // degenerate: the scalar method's retry
+        direct[i] += EstimateQuadLight(index, sp[i], paths[i], *counts[i]);
+        shoot[i] = false;
+        continue;
+      }
+      below_horizon[i] = true;
+      inverse_distance[i] = geometry.inverse_distance, weight[i] = geometry.weight;
+      ShadowRayTo(rays, i, sp[i].origin, sp[i].time, above_target[i].x, above_target[i].y,
+                  above_target[i].z, geometry.inverse_distance);
     }
     ++ray_count;
     ++counts[i]->rays.shadow;
@@ -307,6 +320,13 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   int lit_count = 0;
   for (int i = 0; i < count; ++i) {
     if (!shoot[i]) continue;
+    if (below_horizon[i]) {  // rare: the scalar method's sums and radiance
+      const LightSampleSums sums =
+          SampleSums(sp[i], light, above_target[i] - sp[i].point, {inverse_distance[i], weight[i]},
+                     !occluded[i], HasSpecularLobe(*sp[i].material));
+      direct[i] += QuadLightRadiance(index, sp[i], sums);
+      continue;
+    }
     if (occluded[i]) {
       direct[i] += Rgb(0.0f);  // what EstimateQuadLight returns (keeps -0 as the scalar path)
       continue;
@@ -355,7 +375,7 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
   const auto random = [&] { return path.Child(streams::kShadow + index); };
   switch (shadows_.method) {
     case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
-      estimate.sums = SampleQuadLight(index, sp, {0.5f, 0.5f}, false, counts);
+      estimate.sums = SampleQuadLightPoint(index, sp, HardShadowTarget(index, sp), false, counts);
       break;
     case Method::kFpm:
     case Method::kTpm:
@@ -371,6 +391,14 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
   const int rays = static_cast<int>(counts.rays.shadow) - shadow_rays_before;
   counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(rays), estimate.refined);
   return estimate.umbra ? Rgb(0.0f) : QuadLightRadiance(index, sp, estimate.sums);
+}
+
+Vec3 DirectLighting::HardShadowTarget(int index, const ShadingPoint& sp) const {
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const Vec3 centre = QuadLightPoint(light, 0.5f, 0.5f);
+  const SampleGeometry geometry =
+      LightSampleGeometry(centre - sp.point, sp.normal, light_corners_[index].unit_normal);
+  return geometry.weight > 0 ? centre : QuadLightCentreAboveHorizon(light, sp.point, sp.normal);
 }
 
 bool DirectLighting::DecideAboveHorizon(int index, const ShadingPoint& sp, LightSampleSums& sums,

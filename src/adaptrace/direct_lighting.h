@@ -105,6 +105,10 @@ class DirectLighting {
                                PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
+  // Where the hard method's one ray aims: the light's centre, or, when the centre is below
+  // the point's horizon (where a ray to it could not change the estimate), the centre of the
+  // part of the light above it.
+  Vec3 HardShadowTarget(int light, const ShadingPoint& sp) const;
   // When every sample (or the centre) fell on the part of the light below the horizon they
   // say nothing about the part above it: one more ray, to that part's centre, replaces
   // `sums`. Returns whether it shot that ray.
