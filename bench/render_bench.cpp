@@ -10,6 +10,10 @@
 // MinimalLoop/<scene>/<threads>: a minimal direct-lighting loop (single rays, one shadow ray
 //   to the light's centre, Lambert), and MinimalLoopRaw its rays traced with no shading: the
 //   share a bare shader keeps, for scale.
+// RendererShare/<scene>/<threads>: a render, its rays as the same calls and as single rays,
+//   back to back each iteration: of_same_calls_pct and of_single_pct are the medians of the
+//   iterations' replay / render time ratios (the renderer's rays/s as a share of raw
+//   Embree's), steadier on a shared host than ratios of the separate benchmarks above.
 // CameraRays{Single,Packet}/<scene>: camera rays alone, one at a time vs 8-wide packets.
 // The ratio Renderer / RawEmbree is the share of Embree throughput the renderer keeps.
 
@@ -21,9 +25,12 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
+#include <vector>
 
 namespace adaptrace {
 namespace {
@@ -173,6 +180,57 @@ void BM_MinimalLoopRaw(benchmark::State& state) {
   ReplayRays(state, *log, true);
 }
 
+// Render, the same calls and the single-ray replay back to back in every iteration; the
+// shares are the medians of the iterations' ratios. Separate benchmarks run seconds apart,
+// and this host's speed drifts by tens of percent over seconds: a ratio of runs made back to
+// back is the steadier figure. The iteration time is the render's.
+void BM_RendererShare(benchmark::State& state) {
+  const int index = static_cast<int>(state.range(0));
+  const Scene& scene = CachedScene(index);
+  const Accelerator::RayLog& log = RecordedRays(index);
+  RenderOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  tbb::task_arena arena(options.threads);
+  const auto replay = [&](bool single_rays) {
+    std::atomic<size_t> hits{0};
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+        hits += scene.accelerator().Replay(log, r.begin(), r.end(), single_rays);
+      });
+    });
+    benchmark::DoNotOptimize(hits.load());
+  };
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  std::vector<double> same_shares, single_shares;
+  uint64_t rays = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    const RenderResult result = Render(scene, options);
+    const auto t1 = Clock::now();
+    replay(false);
+    const auto t2 = Clock::now();
+    replay(true);
+    const auto t3 = Clock::now();
+    benchmark::DoNotOptimize(result.film.colour(0, 0));
+    rays += result.rays().total();
+    state.SetIterationTime(seconds(t0, t1));
+    same_shares.push_back(seconds(t1, t2) / seconds(t0, t1));
+    single_shares.push_back(seconds(t2, t3) / seconds(t0, t1));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["of_same_calls_pct"] = 100 * median(same_shares);
+  state.counters["of_single_pct"] = 100 * median(single_shares);
+  state.SetLabel(kScenes[state.range(0)]);
+}
+
 void BM_CameraRays(benchmark::State& state, bool packets) {
   const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
   const Camera& camera = scene.camera();
@@ -208,6 +266,10 @@ void SceneAndThreads(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Renderer)->Apply(SceneAndThreads);
 BENCHMARK(BM_RawEmbree)->Apply(SceneAndThreads);
 BENCHMARK(BM_RawEmbreeSingle)->Apply(SceneAndThreads);
+BENCHMARK(BM_RendererShare)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime();
 BENCHMARK(BM_MinimalLoop)->Apply(SceneAndThreads);
 BENCHMARK(BM_MinimalLoopRaw)->Apply(SceneAndThreads);
 BENCHMARK_CAPTURE(BM_CameraRays, Single, false)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
