@@ -15,7 +15,8 @@
 // weights are all zero), one more ray goes to the centre of the part above it.
 //
 // Methods (the paper's names):
-//   hard     one ray to the centre ("perfect shadows")
+//   hard     one ray to the centre ("perfect shadows"); where the centre is below the
+//            point's horizon, to the centre of the part of the light above it
 //   uniform  N rays to uniformly random points of the light
 //   FPM      rays to the 4 corners: all unblocked = fully lit (the N samples are taken
 //            without rays, so the result equals uniform's wherever uniform sees no
