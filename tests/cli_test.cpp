@@ -105,7 +105,8 @@ TEST_P(CliBadInput, FailsWithAClearMessageAndWritesNothing) {
   std::string scene_argument;
   if (bad.scene) {
     WriteScene(folder / "scene.json", bad.scene);
-    scene_argument = "'" + (folder / "scene.json").string() + "' ";
+    // Appended, not "'" + path + "' ": GCC 12 warns falsely (-Wrestrict) on that form.
+    scene_argument.append("'").append((folder / "scene.json").string()).append("' ");
   }
   const auto run =
       RunCli("render " + scene_argument + bad.arguments + " -o '" + (folder / "out.png").string() +
