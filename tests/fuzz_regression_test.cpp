@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(SavedInputs, FuzzRegression, ::testing::ValuesIn(SavedI
                            return name;
                          });
 
-TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 13u) << kFuzzData; }
+TEST(FuzzFinding, InputsAreThere) { EXPECT_GE(SavedInputs().size(), 14u) << kFuzzData; }
 
 // The findings one by one, with the message each now ends in.
 
@@ -174,6 +174,16 @@ TEST(FuzzFinding, GltfSkinWithoutInverseBindMatricesIsRefused) {
   const std::string message =
       ReplayFile("fuzz_mesh_gltf", "skin-without-inverse-bind-matrices.gltf");
   EXPECT_TRUE(Contains(message, "skin 0 has no \"inverseBindMatrices\"")) << message;
+}
+
+TEST(FuzzFinding, GltfTextureTransformOfStringsIsRefused) {
+  // A KHR_texture_transform "offset" holding a string: assimp read it as a number unchecked
+  // and rapidjson's assertion aborted the program (found by CI's 12 s run of fuzz_mesh_gltf).
+  const std::string message =
+      ReplayFile("fuzz_mesh_gltf", "texture-transform-offset-not-a-number.gltf");
+  EXPECT_TRUE(
+      Contains(message, "a KHR_texture_transform \"offset\" must be an array of two numbers"))
+      << message;
 }
 
 TEST(FuzzFinding, PlyElementDeclaredTwiceIsRefused) {

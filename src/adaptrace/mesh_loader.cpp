@@ -200,6 +200,8 @@ std::optional<std::string> DataUriBytes(std::string_view uri) {
 //    data this does not read (sparse, broken) is refused for fans and loops.
 //  * a skin used by a node without "inverseBindMatrices": assimp dereferences the missing
 //    accessor (a null pointer).
+//  * a KHR_texture_transform "offset" or "scale" array whose first two elements are not
+//    numbers: assimp reads them unchecked, and rapidjson's assertion aborts the program.
 void CheckGltf(const std::filesystem::path& path) {
   const std::string extension = LowerCaseExtension(path);
   if (extension != ".gltf" && extension != ".glb") return;
@@ -293,6 +295,33 @@ void CheckGltf(const std::filesystem::path& path) {
                                "not supported)",
                                skin_index->get<uint64_t>()));
       }
+    }
+  }
+
+  // Texture transforms, wherever a texture is named (materials and their extensions): a
+  // walk with its own stack, since the JSON may nest deeper than the call stack goes.
+  std::vector<const Json*> pending = {&document};
+  while (!pending.empty()) {
+    const Json* value = pending.back();
+    pending.pop_back();
+    if (value->is_array()) {
+      for (const Json& item : *value) pending.push_back(&item);
+      continue;
+    }
+    if (!value->is_object()) continue;
+    for (const auto& [key, item] : value->items()) {
+      if (key == "KHR_texture_transform" && item.is_object()) {
+        for (const char* name : {"offset", "scale"}) {
+          const Json* pair = member(&item, name);
+          if (pair != nullptr && pair->is_array() &&
+              (pair->size() < 2 || !(*pair)[0].is_number() || !(*pair)[1].is_number())) {
+            Fail(path, fmt::format("a KHR_texture_transform \"{}\" must be an array of two "
+                                   "numbers",
+                                   name));
+          }
+        }
+      }
+      pending.push_back(&item);
     }
   }
 
