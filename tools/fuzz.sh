@@ -5,7 +5,10 @@
 #   tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]      default: 60 s each, every target
 #   tools/fuzz.sh 12                                     what CI runs (about 60 s in all)
 #   tools/fuzz.sh 3600 fuzz_mesh_ply                     one target for an hour
-# Extra libFuzzer flags go in FUZZ_FLAGS, e.g. FUZZ_FLAGS="-jobs=2 -workers=2";
+# FUZZ_SEED=N fixes libFuzzer's random seed (CI uses 1), so a run repeats the same
+# mutations: what it finds, the next run on the same code finds again. Without it each run
+# explores afresh (local runs). Extra libFuzzer flags go in FUZZ_FLAGS, e.g.
+# FUZZ_FLAGS="-jobs=2 -workers=2";
 # FUZZ_SKIP_BUILD=1 runs the targets as last built (to run several tools/fuzz.sh at once).
 # The corpus of each target lives in build-fuzz/corpus/<target>/ and keeps growing across
 # local runs; it is seeded from fuzz/seeds/, the JSON examples of the docs and Debian's
@@ -115,7 +118,8 @@ for target in "${targets[@]}"; do
   # shellcheck disable=SC2086  # FUZZ_FLAGS is a list of flags
   "$build_dir/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
     -max_len=$max_seed_bytes -dict="$(dict_of "$target")" -print_final_stats=1 \
-    -artifact_prefix="$findings/" ${FUZZ_FLAGS:-} "$corpus" >"$log" 2>&1 </dev/null || status=$?
+    -artifact_prefix="$findings/" ${FUZZ_SEED:+-seed=$FUZZ_SEED} ${FUZZ_FLAGS:-} "$corpus" \
+    >"$log" 2>&1 </dev/null || status=$?
   runs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
   corpus_size=$(find "$corpus" -type f | wc -l)
   if [ "$status" -ne 0 ]; then
