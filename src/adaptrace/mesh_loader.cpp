@@ -840,10 +840,16 @@ void AppendInstance(const std::filesystem::path& path, const aiMesh& mesh,
       }
     }
     for (uint32_t v : bad_normals) {
-      const float length = Length(out.normals[v]);
+      // In double: the sum of huge triangles' area normals can be so long that 1 / length
+      // is a subnormal float, and a float division came out 0.7% short of unit length.
+      const Vec3& sum = out.normals[v];
+      const double x = sum.x, y = sum.y, z = sum.z;
+      const double length = std::sqrt(x * x + y * y + z * z);
       // Only zero-area triangles touch this vertex, so any unit vector will do.
-      out.normals[v] =
-          length > 0 && std::isfinite(length) ? out.normals[v] / length : Vec3(0.0f, 0.0f, 1.0f);
+      out.normals[v] = length > 0 && std::isfinite(length)
+                           ? Vec3(static_cast<float>(x / length), static_cast<float>(y / length),
+                                  static_cast<float>(z / length))
+                           : Vec3(0.0f, 0.0f, 1.0f);
     }
   }
 }
