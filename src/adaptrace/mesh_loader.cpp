@@ -425,6 +425,8 @@ void CheckGltf(const std::filesystem::path& path) {
 //    times (4294967295 faces in a file of 252 bytes took minutes).
 //  * an element declared twice (two "element vertex" lines): it sizes the vertex array by one
 //    declaration and fills it by the other, writing past its end.
+//  * an element name starting with a digit: it reads the count from the name it did not
+//    know ("element 4294967295vertex 8" asked for 100 GB).
 //  * in an ASCII body, a list count that is negative, beyond its count type or beyond its
 //    line, or a line that ends before its list count: it reserves that many values first
 //    (a count of -0.00 asked for 32 GiB).
@@ -547,6 +549,13 @@ void CheckPlyHeader(const std::filesystem::path& path) {
       }
       if (tokens[0] != "element") continue;
       const std::string name(tokens.size() > 1 ? tokens[1] : "");
+      // assimp does not skip a name it does not know before reading the count, so the
+      // leading digits of "4294967295vertex" became the count.
+      if (!name.empty() && std::isdigit(static_cast<unsigned char>(name[0]))) {
+        Fail(path, fmt::format("is not a valid PLY file: element name \"{}\" starts with a "
+                               "digit",
+                               name.substr(0, 40)));
+      }
       if (!names.insert(name).second) {
         Fail(path, fmt::format("is not a valid PLY file: element \"{}\" is declared twice", name));
       }
