@@ -75,19 +75,25 @@ const Accelerator::RayLog& RecordedRays(int index) {
   return *slot;
 }
 
+// Traces `log` once with no shading at all, split in 1000ths over the arena's threads.
+void ReplayOnce(const Scene& scene, const Accelerator::RayLog& log, tbb::task_arena& arena,
+                bool single_rays) {
+  std::atomic<size_t> hits{0};
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
+      hits += scene.accelerator().Replay(log, r.begin(), r.end(), single_rays);
+    });
+  });
+  benchmark::DoNotOptimize(hits.load());
+}
+
 // Traces `log` again with no shading at all, on state.range(1) threads.
 void ReplayRays(benchmark::State& state, const Accelerator::RayLog& log, bool single_rays) {
   const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
   tbb::task_arena arena(static_cast<int>(state.range(1)));
   uint64_t rays = 0;
   for (auto _ : state) {
-    std::atomic<size_t> hits{0};
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
-        hits += scene.accelerator().Replay(log, r.begin(), r.end(), single_rays);
-      });
-    });
-    benchmark::DoNotOptimize(hits.load());
+    ReplayOnce(scene, log, arena, single_rays);
     rays += log.size();
   }
   state.counters["rays"] = benchmark::Counter(static_cast<double>(log.size()));
@@ -191,15 +197,7 @@ void BM_RendererShare(benchmark::State& state) {
   RenderOptions options;
   options.threads = static_cast<int>(state.range(1));
   tbb::task_arena arena(options.threads);
-  const auto replay = [&](bool single_rays) {
-    std::atomic<size_t> hits{0};
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, 1000, 10), [&](const auto& r) {
-        hits += scene.accelerator().Replay(log, r.begin(), r.end(), single_rays);
-      });
-    });
-    benchmark::DoNotOptimize(hits.load());
-  };
+  const auto replay = [&](bool single_rays) { ReplayOnce(scene, log, arena, single_rays); };
   using Clock = std::chrono::steady_clock;
   const auto seconds = [](Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();

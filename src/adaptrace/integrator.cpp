@@ -25,6 +25,14 @@ Vec3 AboveSurface(const Vec3& direction, const Vec3& face_normal) {
   return below < 0 ? direction - face_normal * (2 * below) : direction;
 }
 Vec3 MirrorDirection(const ShadingPoint& sp) { return Normalize(Reflect(-sp.wo, sp.normal)); }
+// The glossy ray from sp along lobe direction `lobe`, at the time of the ray that found sp.
+Ray GlossyRay(const ShadingPoint& sp, const Vec3& face_normal, const Vec3& lobe, float time) {
+  Ray reflected;
+  reflected.direction = AboveSurface(lobe, face_normal);
+  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
+  reflected.time = time;
+  return reflected;
+}
 }  // namespace
 
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
@@ -182,9 +190,7 @@ void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* s
   PixelCounts* next_counts[kLanes];
   for (int j = 0; j < count; ++j) {
     const int i = lanes[j];
-    next_rays[j].direction = AboveSurface(directions[j], face_normal[i]);
-    next_rays[j].origin = sp[i].origin;  // on the face normal's side, as the reflected ray
-    next_rays[j].time = rays[i].time;
+    next_rays[j] = GlossyRay(sp[i], face_normal[i], directions[j], rays[i].time);
     next_paths[j] = paths[i].Child(streams::kGlossyPath);
     next_counts[j] = counts[i];
     ++counts[i]->rays.reflection;
@@ -228,22 +234,19 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
 Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
                        const PathState& state, const RandomStream& random,
                        PixelCounts& counts) const {
+  if (state.glossy_branched) {  // deeper: one ray, no branching, as a packet's lane would
+    PixelCounts* const lane_counts = &counts;
+    const int lane = 0;
+    Rgb continued(0.0f);  // + kr * seen >= 0: the same bits as kr * seen alone
+    TraceGlossyContinuations(&ray, &sp, &face_normal, &lane, 1, &random, &lane_counts, state,
+                             &continued);
+    return continued;
+  }
   const Material& m = *sp.material;
   const Vec3 mirror = MirrorDirection(sp);
   const float exponent = GlossyExponent(m.roughness);
   const RandomStream lobe = random.Child(streams::kGlossy);
   // Glossy ray k goes along lobe sample k and continues on path stream kGlossyPath + k.
-  const auto make_ray = [&](const Vec3& direction) {
-    Ray reflected;
-    reflected.direction = AboveSurface(direction, face_normal);
-    reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
-    reflected.time = ray.time;
-    ++counts.rays.reflection;
-    return reflected;
-  };
-  if (state.glossy_branched)  // deeper: one ray, no branching (GlossyContinues)
-    return m.reflective * Li(make_ray(SamplePhongLobe(mirror, exponent, lobe.Uniform2D(0))),
-                             {state.depth + 1, true}, random.Child(streams::kGlossyPath), counts);
   // Rays [begin, end) into colours[0, end - begin): a point's lobe samples leave one origin
   // in nearby directions, so they are traced and shaded as packets.
   const auto trace = [&](int begin, int end, Rgb* colours) {
@@ -259,9 +262,10 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       Ray rays[kLanes];
       RandomStream paths[kLanes];
       for (int j = 0; j < n; ++j) {
-        rays[j] = make_ray(directions[j]);
+        rays[j] = GlossyRay(sp, face_normal, directions[j], ray.time);
         paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
       }
+      counts.rays.reflection += static_cast<uint32_t>(n);
       TracePacket(rays, n, paths, shared, colours + (k0 - begin), {state.depth + 1, true});
     }
   };
