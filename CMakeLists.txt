@@ -18,6 +18,46 @@ option(ADAPTRACE_BUILD_BENCH "Build the benchmarks" ON)
 option(ADAPTRACE_FUZZ "Build only the library and the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-add contraction: an image is the same bits whatever instruction set the
+# code below is compiled for (and SIMD lanes keep giving the scalar code's bits).
+add_compile_options(-ffp-contract=off)
+
+# The instruction set of adaptrace's own code (Embree picks its own kernels at run time):
+#   auto       x86-64-v3 (AVX2) when the building machine has it, else the compiler's default
+#   x86-64-v3  AVX2, BMI2, ... (Haswell / Zen and later): the shading loops go 8 floats wide
+#   native     everything the building machine has
+#   default    the compiler's default (baseline x86-64: SSE2): a binary for any x86-64 machine
+# Images are the same bits under all of them (docs/benchmarks.md).
+set(ADAPTRACE_CPU auto CACHE STRING "Instruction set of adaptrace's code: auto, x86-64-v3, native, default")
+set_property(CACHE ADAPTRACE_CPU PROPERTY STRINGS auto x86-64-v3 native default)
+set(adaptrace_march "")
+if(ADAPTRACE_CPU STREQUAL "auto")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    include(CheckCXXSourceRuns)
+    # AVX2 + FMA + BMI2 together mean a CPU of x86-64-v3's generation (clang 14 does not
+    # know the level's name in __builtin_cpu_supports).
+    check_cxx_source_runs([[
+      int main() {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                       __builtin_cpu_supports("bmi2") ? 0 : 1;
+      }]] ADAPTRACE_BUILD_MACHINE_HAS_X86_64_V3)
+    if(ADAPTRACE_BUILD_MACHINE_HAS_X86_64_V3)
+      set(adaptrace_march x86-64-v3)
+    endif()
+  endif()
+elseif(ADAPTRACE_CPU MATCHES "^(x86-64-v3|native)$")
+  set(adaptrace_march ${ADAPTRACE_CPU})
+elseif(NOT ADAPTRACE_CPU STREQUAL "default")
+  message(FATAL_ERROR "ADAPTRACE_CPU must be auto, x86-64-v3, native or default, not '${ADAPTRACE_CPU}'")
+endif()
+if(adaptrace_march)
+  add_compile_options(-march=${adaptrace_march})
+  message(STATUS "adaptrace: compiled for -march=${adaptrace_march}; the binaries need such a CPU "
+                 "(-DADAPTRACE_CPU=default builds for any x86-64)")
+else()
+  message(STATUS "adaptrace: compiled for the compiler's default instruction set")
+endif()
 # sqrt and friends need not set errno: lets them compile to single instructions.
 add_compile_options(-fno-math-errno)
 if(ADAPTRACE_SANITIZE)
