@@ -25,6 +25,20 @@ Vec3 AboveSurface(const Vec3& direction, const Vec3& face_normal) {
   return below < 0 ? direction - face_normal * (2 * below) : direction;
 }
 Vec3 MirrorDirection(const ShadingPoint& sp) { return Normalize(Reflect(-sp.wo, sp.normal)); }
+// The perfect mirror's ray from sp, at the time of the ray that found sp (reflected about the
+// face normal where the shading normal would send it below the surface), counted.
+Ray MirrorRay(const ShadingPoint& sp, const Vec3& face_normal, float time, PixelCounts& counts) {
+  Ray reflected;
+  reflected.direction = MirrorDirection(sp);
+  if (Dot(reflected.direction, face_normal) <= 0)
+    reflected.direction = Reflect(-sp.wo, face_normal);
+  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
+  reflected.time = time;
+  ++counts.rays.reflection;
+  // A rough surface with glossy reflection off is a mirror; it still counts as glossy.
+  if (sp.material->roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
+  return reflected;
+}
 // The glossy ray from sp along lobe direction `lobe`, at the time of the ray that found sp.
 Ray GlossyRay(const ShadingPoint& sp, const Vec3& face_normal, const Vec3& lobe, float time) {
   Ray reflected;
@@ -126,15 +140,22 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
   if (any_surface) {
     Rgb direct[kLanes];
     direct_.EstimatePacket(sp, surface, count, paths, counts, direct);
-    // Glossy continuations go on as a packet of their own (up to a depth); every other
-    // bounce lane by lane.
-    const bool gather = state.glossy_branched && state.depth < kPacketContinuationDepth;
+    // Mirror bounces and glossy continuations go on as packets of their own (up to a
+    // depth); every other bounce lane by lane.
+    const bool gather = state.depth < kPacketContinuationDepth;
+    const bool gather_glossy = gather && state.glossy_branched;
     int continuing[kLanes], continuing_count = 0;
+    int mirrored[kLanes], mirrored_count = 0;
     for (int i = 0; i < count; ++i) {
       if (!surface[i]) continue;
       colours[i] += direct[i];
-      if (gather && GlossyContinues(*sp[i].material, state)) {
+      const Material& m = *sp[i].material;
+      if (gather_glossy && GlossyContinues(m, state)) {
         continuing[continuing_count++] = i;
+        continue;
+      }
+      if (gather && MirrorReflects(m, state)) {
+        mirrored[mirrored_count++] = i;
         continue;
       }
       AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], state, paths[i], *counts[i],
@@ -143,6 +164,9 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
     if (continuing_count > 0)
       TraceGlossyContinuations(rays, sp, face_normal, continuing, continuing_count, paths, counts,
                                state, colours);
+    if (mirrored_count > 0)
+      TraceMirrorBounces(rays, sp, face_normal, mirrored, mirrored_count, paths, counts, state,
+                         colours);
   }
   for (int i = 0; i < count; ++i) colours[i] = Finite(colours[i], *counts[i]);
 }
@@ -154,13 +178,44 @@ void Integrator::TracePacket(const Ray* rays, int count, const RandomStream* pat
     colours[0] = Li(rays[0], state, paths[0], *counts[0]);
     return;
   }
+  TraceAsPacket(rays, count, paths, counts, colours, state);
+}
+
+void Integrator::TraceAsPacket(const Ray* rays, int count, const RandomStream* paths,
+                               PixelCounts* const* counts, Rgb* colours,
+                               const PathState& state) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   SurfaceHit hits[kLanes];
   bool found[kLanes];
   scene_.accelerator().IntersectPacket(rays, count, hits, found);
-  const SurfaceHit* hit_of[kLanes];
+  const SurfaceHit* hit_of[kLanes] = {};  // (GCC cannot see that count lanes are set)
   for (int i = 0; i < count; ++i) hit_of[i] = found[i] ? &hits[i] : nullptr;
   ShadePacket(rays, hit_of, count, paths, counts, colours, state);
+}
+
+bool Integrator::MirrorReflects(const Material& m, const PathState& state) const {
+  return state.depth < scene_.description().max_depth && MaxComponent(m.transmissive) <= 0 &&
+         IsMirror(m) && !(m.roughness > 0 && settings_.glossy.method != Method::kOff);
+}
+
+void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp,
+                                    const Vec3* face_normal, const int* lanes, int count,
+                                    const RandomStream* paths, PixelCounts* const* counts,
+                                    const PathState& state, Rgb* colours) const {
+  constexpr int kLanes = Accelerator::kPacketSize;
+  Ray next_rays[kLanes];
+  RandomStream next_paths[kLanes];
+  PixelCounts* next_counts[kLanes] = {};  // (GCC cannot see that count lanes are set)
+  for (int j = 0; j < count; ++j) {
+    const int i = lanes[j];
+    next_rays[j] = MirrorRay(sp[i], face_normal[i], rays[i].time, *counts[i]);
+    next_paths[j] = Branch(paths[i], streams::kBounce);
+    next_counts[j] = counts[i];
+  }
+  Rgb seen[kLanes];
+  TraceAsPacket(next_rays, count, next_paths, next_counts, seen,
+                {state.depth + 1, state.glossy_branched});
+  for (int j = 0; j < count; ++j) colours[lanes[j]] += sp[lanes[j]].material->reflective * seen[j];
 }
 
 bool Integrator::GlossyContinues(const Material& m, const PathState& state) const {
@@ -218,17 +273,15 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
   const Material& m = *sp.material;
   if (m.roughness > 0 && settings_.glossy.method != Method::kOff)
     return Glossy(ray, sp, face_normal, state, random, counts);
-  // Perfect mirror (also a rough material when glossy reflection is off).
-  Ray reflected;
-  reflected.direction = Normalize(Reflect(-sp.wo, sp.normal));
-  if (Dot(reflected.direction, face_normal) <= 0)
-    reflected.direction = Reflect(-sp.wo, face_normal);
-  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
-  reflected.time = ray.time;
-  ++counts.rays.reflection;
-  if (m.roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
+  // Perfect mirror (also a rough material when glossy reflection is off): a lane of
+  // TraceMirrorBounces, through the packet query so the ray gets the bits it gets there.
+  const Ray reflected = MirrorRay(sp, face_normal, ray.time, counts);
+  SurfaceHit hit;
+  bool found;
+  scene_.accelerator().IntersectPacket(&reflected, 1, &hit, &found);
   const PathState next{state.depth + 1, state.glossy_branched};
-  return m.reflective * Li(reflected, next, Branch(random, streams::kBounce), counts);
+  return m.reflective *
+         Shade(reflected, found ? &hit : nullptr, next, Branch(random, streams::kBounce), counts);
 }
 
 Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

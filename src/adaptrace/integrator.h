@@ -50,6 +50,10 @@ class Integrator {
   // (ShadePacket); a lone ray as a single-ray query, as Li.
   void TracePacket(const Ray* rays, int count, const RandomStream* paths,
                    PixelCounts* const* counts, Rgb* colours, const PathState& state = {}) const;
+  // TracePacket with Embree's packet query even for a lone ray: a ray then gets the same hit
+  // bits whether it is traced alone or among others.
+  void TraceAsPacket(const Ray* rays, int count, const RandomStream* paths,
+                     PixelCounts* const* counts, Rgb* colours, const PathState& state) const;
 
   const RenderSettings& settings() const { return settings_; }
 
@@ -78,6 +82,16 @@ class Integrator {
   static Rgb Finite(const Rgb& radiance, PixelCounts& counts);
   Rgb Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  // Whether AddIndirect at a surface of material `m` met at `state` reflects one perfect
+  // mirror ray (and no glossy lobe or refraction).
+  bool MirrorReflects(const Material& m, const PathState& state) const;
+  // The mirror rays of a packet's lanes lanes[0, count) (MirrorReflects), traced as a packet
+  // of their own; each lane's colour gains kr times what its ray sees. Reflection's lone ray
+  // goes through the packet query too, so a pixel gets the same bits whether or not its
+  // neighbours' rays shared its packets.
+  void TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp, const Vec3* face_normal,
+                          const int* lanes, int count, const RandomStream* paths,
+                          PixelCounts* const* counts, const PathState& state, Rgb* colours) const;
   Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
              const PathState& state, const RandomStream& random, PixelCounts& counts) const;
   // Whether a surface of material `m` met at `state` reflects one glossy ray, the path's
