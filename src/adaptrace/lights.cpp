@@ -1,6 +1,7 @@
 #include <adaptrace/lights.h>
 
 #include <array>
+#include <cstring>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -55,69 +56,128 @@ float PolygonFormFactorSum(const std::array<Vec3, N>& vertices, int count, const
 }
 
 #if defined(__SSE2__)
+// The lane operations below for four floats (SSE) and, where the code is built for AVX,
+// eight: one template of each formula for both widths, so they give the same bits.
+inline __m128 Add(__m128 a, __m128 b) { return _mm_add_ps(a, b); }
+inline __m128 Sub(__m128 a, __m128 b) { return _mm_sub_ps(a, b); }
+inline __m128 Mul(__m128 a, __m128 b) { return _mm_mul_ps(a, b); }
+inline __m128 Min(__m128 a, __m128 b) { return _mm_min_ps(a, b); }
+inline __m128 Max(__m128 a, __m128 b) { return _mm_max_ps(a, b); }
+inline __m128 And(__m128 a, __m128 b) { return _mm_and_ps(a, b); }
+inline __m128 AndNot(__m128 a, __m128 b) { return _mm_andnot_ps(a, b); }
+inline __m128 Or(__m128 a, __m128 b) { return _mm_or_ps(a, b); }
+inline __m128 Greater(__m128 a, __m128 b) { return _mm_cmpgt_ps(a, b); }
+inline __m128 Less(__m128 a, __m128 b) { return _mm_cmplt_ps(a, b); }
+inline __m128 GreaterOrEqual(__m128 a, __m128 b) { return _mm_cmpge_ps(a, b); }
+inline __m128 RsqrtEstimate(__m128 a) { return _mm_rsqrt_ps(a); }
+inline __m128 RcpEstimate(__m128 a) { return _mm_rcp_ps(a); }
+inline int Mask(__m128 a) { return _mm_movemask_ps(a); }
+template <class V>
+V Splat(float v);
+template <>
+inline __m128 Splat<__m128>(float v) {
+  return _mm_set1_ps(v);
+}
+// v[index[k]] in lane k, put together in registers: through a stack array, scalar stores
+// and a vector load stalled on store forwarding.
+template <class V>
+V Gather(const float* v, const int* index);
+template <>
+inline __m128 Gather<__m128>(const float* v, const int* i) {
+  return _mm_setr_ps(v[i[0]], v[i[1]], v[i[2]], v[i[3]]);
+}
+template <class V>
+V AllTrue();
+template <>
+inline __m128 AllTrue<__m128>() {
+  return _mm_castsi128_ps(_mm_set1_epi32(-1));
+}
+#if defined(__AVX__)
+inline __m256 Add(__m256 a, __m256 b) { return _mm256_add_ps(a, b); }
+inline __m256 Sub(__m256 a, __m256 b) { return _mm256_sub_ps(a, b); }
+inline __m256 Mul(__m256 a, __m256 b) { return _mm256_mul_ps(a, b); }
+inline __m256 Min(__m256 a, __m256 b) { return _mm256_min_ps(a, b); }
+inline __m256 Max(__m256 a, __m256 b) { return _mm256_max_ps(a, b); }
+inline __m256 And(__m256 a, __m256 b) { return _mm256_and_ps(a, b); }
+inline __m256 AndNot(__m256 a, __m256 b) { return _mm256_andnot_ps(a, b); }
+inline __m256 Or(__m256 a, __m256 b) { return _mm256_or_ps(a, b); }
+inline __m256 Greater(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
+inline __m256 Less(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
+inline __m256 GreaterOrEqual(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GE_OS); }
+inline __m256 RsqrtEstimate(__m256 a) { return _mm256_rsqrt_ps(a); }
+inline __m256 RcpEstimate(__m256 a) { return _mm256_rcp_ps(a); }
+inline int Mask(__m256 a) { return _mm256_movemask_ps(a); }
+template <>
+inline __m256 Splat<__m256>(float v) {
+  return _mm256_set1_ps(v);
+}
+template <>
+inline __m256 Gather<__m256>(const float* v, const int* i) {
+  return _mm256_setr_ps(v[i[0]], v[i[1]], v[i[2]], v[i[3]], v[i[4]], v[i[5]], v[i[6]], v[i[7]]);
+}
+template <>
+inline __m256 AllTrue<__m256>() {
+  return _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+}
+#endif
+
 // 1/sqrt(a) and 1/a to ~23 bits: the hardware estimate refined by one Newton step, much
 // shorter latency than a square root followed by a division.
-inline __m128 ReciprocalSqrt(__m128 a) {
-  const __m128 r = _mm_rsqrt_ps(a);
-  return _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(0.5f), r),
-                    _mm_sub_ps(_mm_set1_ps(3.0f), _mm_mul_ps(_mm_mul_ps(a, r), r)));
+template <class V>
+inline V ReciprocalSqrt(V a) {
+  const V r = RsqrtEstimate(a);
+  return Mul(Mul(Splat<V>(0.5f), r), Sub(Splat<V>(3.0f), Mul(Mul(a, r), r)));
 }
-inline __m128 Reciprocal(__m128 a) {
-  const __m128 r = _mm_rcp_ps(a);
-  return _mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(2.0f), _mm_mul_ps(a, r)));
+template <class V>
+inline V Reciprocal(V a) {
+  const V r = RcpEstimate(a);
+  return Mul(r, Sub(Splat<V>(2.0f), Mul(a, r)));
 }
 
-// Lambert's term for four edges a -> b at once, one edge per lane: angle(a, b) times
-// n . (a x b) / |a x b|, zero for a degenerate edge. a and b are vertices relative to the
-// shading point, a2 and b2 their squared lengths. atan2(|a x b|, a . b) is the angle between
-// a and b whatever their lengths, and (a x b) / |a x b| the unit normal of their plane, so
-// the vertices need no normalising. One function for both layouts below (edges of one point
-// across lanes, or one edge of four points), so they give the same bits.
-inline __m128 EdgeTerms(__m128 ax, __m128 ay, __m128 az, __m128 bx, __m128 by, __m128 bz, __m128 a2,
-                        __m128 b2, __m128 nx, __m128 ny, __m128 nz) {
-  const __m128 cx = _mm_sub_ps(_mm_mul_ps(ay, bz), _mm_mul_ps(az, by));
-  const __m128 cy = _mm_sub_ps(_mm_mul_ps(az, bx), _mm_mul_ps(ax, bz));
-  const __m128 cz = _mm_sub_ps(_mm_mul_ps(ax, by), _mm_mul_ps(ay, bx));
-  const __m128 cross2 =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, cx), _mm_mul_ps(cy, cy)), _mm_mul_ps(cz, cz));
+// Lambert's term for one edge a -> b per lane: angle(a, b) times n . (a x b) / |a x b|, zero
+// for a degenerate edge. a and b are vertices relative to the shading point, a2 and b2 their
+// squared lengths. atan2(|a x b|, a . b) is the angle between a and b whatever their
+// lengths, and (a x b) / |a x b| the unit normal of their plane, so the vertices need no
+// normalising. One function for both layouts below (edges of one point across lanes, or one
+// edge of four or eight points), so they give the same bits.
+template <class V>
+inline V EdgeTerms(V ax, V ay, V az, V bx, V by, V bz, V a2, V b2, V nx, V ny, V nz) {
+  const V cx = Sub(Mul(ay, bz), Mul(az, by));
+  const V cy = Sub(Mul(az, bx), Mul(ax, bz));
+  const V cz = Sub(Mul(ax, by), Mul(ay, bx));
+  const V cross2 = Add(Add(Mul(cx, cx), Mul(cy, cy)), Mul(cz, cz));
   // Skip degenerate edges (sin^2 of their angle below 1e-24), relative to |a|^2 |b|^2.
-  const __m128 valid = _mm_cmpgt_ps(cross2, _mm_mul_ps(_mm_mul_ps(a2, b2), _mm_set1_ps(1e-24f)));
-  const __m128 inv_cross = ReciprocalSqrt(_mm_max_ps(cross2, _mm_set1_ps(1e-37f)));
-  const __m128 sin_scaled = _mm_mul_ps(cross2, inv_cross);  // |a||b| sin
-  const __m128 cos_scaled =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, bx), _mm_mul_ps(ay, by)), _mm_mul_ps(az, bz));
+  const V valid = Greater(cross2, Mul(Mul(a2, b2), Splat<V>(1e-24f)));
+  const V inv_cross = ReciprocalSqrt(Max(cross2, Splat<V>(1e-37f)));
+  const V sin_scaled = Mul(cross2, inv_cross);  // |a||b| sin
+  const V cos_scaled = Add(Add(Mul(ax, bx), Mul(ay, by)), Mul(az, bz));
   // atan2(sin, cos) as in FastAtan2NonNegativeY, with selects instead of branches.
-  const __m128 abs_cos = _mm_andnot_ps(_mm_set1_ps(-0.0f), cos_scaled);
-  const __m128 ratio =
-      _mm_mul_ps(_mm_min_ps(abs_cos, sin_scaled),
-                 Reciprocal(_mm_max_ps(_mm_max_ps(abs_cos, sin_scaled), _mm_set1_ps(1e-37f))));
-  const __m128 r2 = _mm_mul_ps(ratio, ratio);
-  __m128 poly = _mm_add_ps(_mm_set1_ps(-0.0851330f), _mm_mul_ps(r2, _mm_set1_ps(0.0208351f)));
-  poly = _mm_add_ps(_mm_set1_ps(0.1801410f), _mm_mul_ps(r2, poly));
-  poly = _mm_add_ps(_mm_set1_ps(-0.3302995f), _mm_mul_ps(r2, poly));
-  poly = _mm_add_ps(_mm_set1_ps(0.9998660f), _mm_mul_ps(r2, poly));
-  __m128 angle = _mm_mul_ps(ratio, poly);
-  const auto select = [](__m128 mask, __m128 a, __m128 b) {
-    return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-  };
-  angle =
-      select(_mm_cmpgt_ps(sin_scaled, abs_cos), _mm_sub_ps(_mm_set1_ps(0.5f * kPi), angle), angle);
-  angle = select(_mm_cmplt_ps(cos_scaled, _mm_setzero_ps()), _mm_sub_ps(_mm_set1_ps(kPi), angle),
-                 angle);
-  const __m128 projected =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(cx, nx), _mm_mul_ps(cy, ny)), _mm_mul_ps(cz, nz));
-  return _mm_and_ps(valid, _mm_mul_ps(_mm_mul_ps(angle, projected), inv_cross));
+  const V abs_cos = AndNot(Splat<V>(-0.0f), cos_scaled);
+  const V ratio =
+      Mul(Min(abs_cos, sin_scaled), Reciprocal(Max(Max(abs_cos, sin_scaled), Splat<V>(1e-37f))));
+  const V r2 = Mul(ratio, ratio);
+  V poly = Add(Splat<V>(-0.0851330f), Mul(r2, Splat<V>(0.0208351f)));
+  poly = Add(Splat<V>(0.1801410f), Mul(r2, poly));
+  poly = Add(Splat<V>(-0.3302995f), Mul(r2, poly));
+  poly = Add(Splat<V>(0.9998660f), Mul(r2, poly));
+  V angle = Mul(ratio, poly);
+  const auto select = [](V mask, V a, V b) { return Or(And(mask, a), AndNot(mask, b)); };
+  angle = select(Greater(sin_scaled, abs_cos), Sub(Splat<V>(0.5f * kPi), angle), angle);
+  angle = select(Less(cos_scaled, Splat<V>(0.0f)), Sub(Splat<V>(kPi), angle), angle);
+  const V projected = Add(Add(Mul(cx, nx), Mul(cy, ny)), Mul(cz, nz));
+  return And(valid, Mul(Mul(angle, projected), inv_cross));
 }
 
-inline __m128 LengthSquared(__m128 x, __m128 y, __m128 z) {
-  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)), _mm_mul_ps(z, z));
+template <class V>
+inline V LengthSquared(V x, V y, V z) {
+  return Add(Add(Mul(x, x), Mul(y, y)), Mul(z, z));
 }
 
 // Vertices nearer than 1e-4 or farther than 1e8, where |a|^2 |b|^2 sin^2 would underflow or
 // overflow a float, are left to the scalar formula.
-inline __m128 InRange(__m128 length2) {
-  return _mm_and_ps(_mm_cmplt_ps(length2, _mm_set1_ps(1e16f)),
-                    _mm_cmpgt_ps(length2, _mm_set1_ps(1e-8f)));
+template <class V>
+inline V InRange(V length2) {
+  return And(Less(length2, Splat<V>(1e16f)), Greater(length2, Splat<V>(1e-8f)));
 }
 
 // The sum for exactly four vertices with one edge per SSE lane: this runs once per shading
@@ -125,7 +185,7 @@ inline __m128 InRange(__m128 length2) {
 // false (and leaves `sum`) for a vertex out of range.
 bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) {
   const __m128 length2 = LengthSquared(x, y, z);
-  if (_mm_movemask_ps(InRange(length2)) != 0xf) return false;
+  if (Mask(InRange(length2)) != 0xf) return false;
   // The next vertex of each edge: lanes rotated by one.
   const auto next = [](__m128 v) { return _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 3, 2, 1)); };
   const __m128 term = EdgeTerms(x, y, z, next(x), next(y), next(z), length2, next(length2),
@@ -137,33 +197,63 @@ bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) 
 }
 
 // n . v per lane, summed in Dot's order.
-inline __m128 DotLanes(__m128 x, __m128 y, __m128 z, __m128 nx, __m128 ny, __m128 nz) {
-  return _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, nx), _mm_mul_ps(y, ny)), _mm_mul_ps(z, nz));
+template <class V>
+inline V DotLanes(V x, V y, V z, V nx, V ny, V nz) {
+  return Add(Add(Mul(x, nx), Mul(y, ny)), Mul(z, nz));
 }
 
-// QuadLightIrradiance's fast case at four points, one per lane: the light's four vertices
-// relative to each point, edge by edge. Returns the mask of lanes it could do (the light in
-// front of and wholly above the point, vertices in range); the sums of the others are
-// undefined.
-int QuadFormFactorSums4(const QuadLightCorners& light, __m128 px, __m128 py, __m128 pz, __m128 nx,
-                        __m128 ny, __m128 nz, __m128* sum) {
-  __m128 x[4], y[4], z[4], length2[4];
-  __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+// QuadLightIrradiance's fast case at four or eight points, one per lane: the light's four
+// vertices relative to each point, edge by edge. Returns the mask of lanes it could do (the
+// light in front of and wholly above the point, vertices in range); the sums of the others
+// are undefined.
+template <class V>
+int QuadFormFactorSums(const QuadLightCorners& light, V px, V py, V pz, V nx, V ny, V nz, V* sum) {
+  V x[4], y[4], z[4], length2[4];
+  V ok = AllTrue<V>();
   for (int c = 0; c < 4; ++c) {
-    x[c] = _mm_sub_ps(_mm_set1_ps(light.x[c]), px);
-    y[c] = _mm_sub_ps(_mm_set1_ps(light.y[c]), py);
-    z[c] = _mm_sub_ps(_mm_set1_ps(light.z[c]), pz);
+    x[c] = Sub(Splat<V>(light.x[c]), px);
+    y[c] = Sub(Splat<V>(light.y[c]), py);
+    z[c] = Sub(Splat<V>(light.z[c]), pz);
     length2[c] = LengthSquared(x[c], y[c], z[c]);
-    const __m128 height = DotLanes(x[c], y[c], z[c], nx, ny, nz);
-    ok = _mm_and_ps(ok, _mm_and_ps(InRange(length2[c]), _mm_cmpge_ps(height, _mm_setzero_ps())));
+    const V height = DotLanes(x[c], y[c], z[c], nx, ny, nz);
+    ok = And(ok, And(InRange(length2[c]), GreaterOrEqual(height, Splat<V>(0.0f))));
   }
-  __m128 terms[4];
+  V terms[4];
   for (int c = 0; c < 4; ++c) {
     const int d = (c + 1) % 4;
     terms[c] = EdgeTerms(x[c], y[c], z[c], x[d], y[d], z[d], length2[c], length2[d], nx, ny, nz);
   }
-  *sum = _mm_add_ps(_mm_add_ps(terms[0], terms[1]), _mm_add_ps(terms[2], terms[3]));
-  return _mm_movemask_ps(ok);
+  *sum = Add(Add(terms[0], terms[1]), Add(terms[2], terms[3]));
+  return Mask(ok);
+}
+
+// Lanes [i0, i0 + width) of QuadLightIrradiancePacket; past `count` they repeat the last
+// point (and are not written).
+template <class V>
+void QuadLightIrradianceLanes(const QuadLightCorners& light, int i0, int count, const float* px,
+                              const float* py, const float* pz, const float* nx, const float* ny,
+                              const float* nz, Rgb* irradiance) {
+  constexpr int kWidth = sizeof(V) / sizeof(float);
+  int index[kWidth];
+  for (int k = 0; k < kWidth; ++k) index[k] = std::min(i0 + k, count - 1);
+  const V x = Gather<V>(px, index), y = Gather<V>(py, index), z = Gather<V>(pz, index);
+  const V normal_x = Gather<V>(nx, index), normal_y = Gather<V>(ny, index),
+          normal_z = Gather<V>(nz, index);
+  // In front of the light, in Dot(p - corner, normal)'s order.
+  const V front = DotLanes(Sub(x, Splat<V>(light.x[0])), Sub(y, Splat<V>(light.y[0])),
+                           Sub(z, Splat<V>(light.z[0])), Splat<V>(light.normal.x),
+                           Splat<V>(light.normal.y), Splat<V>(light.normal.z));
+  V sums;
+  const int done = QuadFormFactorSums(light, x, y, z, normal_x, normal_y, normal_z, &sums) &
+                   Mask(Greater(front, Splat<V>(0.0f)));
+  alignas(32) float sum_lanes[kWidth];
+  std::memcpy(sum_lanes, &sums, sizeof(V));
+  for (int k = 0; k < kWidth && i0 + k < count; ++k) {
+    const int i = i0 + k;
+    irradiance[i] = done & (1 << k) ? light.radiance * (0.5f * std::abs(sum_lanes[k]))
+                                    : QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]),
+                                                          Vec3(nx[i], ny[i], nz[i]));
+  }
 }
 #endif
 
@@ -235,33 +325,12 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
 void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
                                const float* py, const float* pz, const float* nx, const float* ny,
                                const float* nz, Rgb* irradiance) {
-#if defined(__SSE2__)
-  for (int i0 = 0; i0 < count; i0 += 4) {
-    // Four lanes from i0; past `count` they repeat the last point (and are not written).
-    // Put together in registers: through a stack array, four scalar stores and a vector
-    // load stalled on store forwarding.
-    const int i1 = std::min(i0 + 1, count - 1), i2 = std::min(i0 + 2, count - 1),
-              i3 = std::min(i0 + 3, count - 1);
-    const auto load = [&](const float* v) { return _mm_setr_ps(v[i0], v[i1], v[i2], v[i3]); };
-    const __m128 x = load(px), y = load(py), z = load(pz);
-    const __m128 normal_x = load(nx), normal_y = load(ny), normal_z = load(nz);
-    // In front of the light, in Dot(p - corner, normal)'s order.
-    const __m128 front =
-        DotLanes(_mm_sub_ps(x, _mm_set1_ps(light.x[0])), _mm_sub_ps(y, _mm_set1_ps(light.y[0])),
-                 _mm_sub_ps(z, _mm_set1_ps(light.z[0])), _mm_set1_ps(light.normal.x),
-                 _mm_set1_ps(light.normal.y), _mm_set1_ps(light.normal.z));
-    __m128 sums;
-    const int done = QuadFormFactorSums4(light, x, y, z, normal_x, normal_y, normal_z, &sums) &
-                     _mm_movemask_ps(_mm_cmpgt_ps(front, _mm_setzero_ps()));
-    alignas(16) float lanes[4];
-    _mm_store_ps(lanes, sums);
-    for (int k = 0; k < 4 && i0 + k < count; ++k) {
-      const int i = i0 + k;
-      irradiance[i] = done & (1 << k) ? light.radiance * (0.5f * std::abs(lanes[k]))
-                                      : QuadLightIrradiance(light, Vec3(px[i], py[i], pz[i]),
-                                                            Vec3(nx[i], ny[i], nz[i]));
-    }
-  }
+#if defined(__AVX__)
+  for (int i0 = 0; i0 < count; i0 += 8)
+    QuadLightIrradianceLanes<__m256>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
+#elif defined(__SSE2__)
+  for (int i0 = 0; i0 < count; i0 += 4)
+    QuadLightIrradianceLanes<__m128>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
 #else
   for (int i = 0; i < count; ++i)
     irradiance[i] =
