@@ -193,9 +193,17 @@ void Integrator::TraceAsPacket(const Ray* rays, int count, const RandomStream* p
   ShadePacket(rays, hit_of, count, paths, counts, colours, state);
 }
 
-bool Integrator::MirrorReflects(const Material& m, const PathState& state) const {
+bool Integrator::Reflects(const Material& m, const PathState& state) const {
   return state.depth < scene_.description().max_depth && MaxComponent(m.transmissive) <= 0 &&
-         IsMirror(m) && !(m.roughness > 0 && settings_.glossy.method != Method::kOff);
+         IsMirror(m);
+}
+
+bool Integrator::ReflectsGlossy(const Material& m) const {
+  return m.roughness > 0 && settings_.glossy.method != Method::kOff;
+}
+
+bool Integrator::MirrorReflects(const Material& m, const PathState& state) const {
+  return Reflects(m, state) && !ReflectsGlossy(m);
 }
 
 void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp,
@@ -219,9 +227,7 @@ void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp,
 }
 
 bool Integrator::GlossyContinues(const Material& m, const PathState& state) const {
-  return state.glossy_branched && settings_.glossy.method != Method::kOff && m.roughness > 0 &&
-         IsMirror(m) && MaxComponent(m.transmissive) <= 0 &&
-         state.depth < scene_.description().max_depth;
+  return state.glossy_branched && Reflects(m, state) && ReflectsGlossy(m);
 }
 
 void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* sp,
@@ -262,7 +268,7 @@ void Integrator::AddIndirect(const Ray& ray, const SurfaceHit& hit, const Shadin
   const Material& m = *sp.material;
   if (MaxComponent(m.transmissive) > 0) {
     radiance += Dielectric(ray, hit, sp, state, random, counts);
-  } else if (IsMirror(m)) {
+  } else if (Reflects(m, state)) {
     radiance += Reflection(ray, sp, face_normal, state, random, counts);
   }
 }
@@ -271,8 +277,7 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
                            const PathState& state, const RandomStream& random,
                            PixelCounts& counts) const {
   const Material& m = *sp.material;
-  if (m.roughness > 0 && settings_.glossy.method != Method::kOff)
-    return Glossy(ray, sp, face_normal, state, random, counts);
+  if (ReflectsGlossy(m)) return Glossy(ray, sp, face_normal, state, random, counts);
   // Perfect mirror (also a rough material when glossy reflection is off): a lane of
   // TraceMirrorBounces, through the packet query so the ray gets the bits it gets there.
   const Ray reflected = MirrorRay(sp, face_normal, ray.time, counts);

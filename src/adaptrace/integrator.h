@@ -82,8 +82,11 @@ class Integrator {
   static Rgb Finite(const Rgb& radiance, PixelCounts& counts);
   Rgb Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
                  const PathState& state, const RandomStream& random, PixelCounts& counts) const;
-  // Whether AddIndirect at a surface of material `m` met at `state` reflects one perfect
-  // mirror ray (and no glossy lobe or refraction).
+  // Where AddIndirect goes at a surface of material `m` met at `state`: Reflects, into
+  // Reflection (opaque, reflective, within max_depth); there ReflectsGlossy, into Glossy (rough,
+  // glossy reflection on), else one perfect mirror ray: MirrorReflects.
+  bool Reflects(const Material& m, const PathState& state) const;
+  bool ReflectsGlossy(const Material& m) const;
   bool MirrorReflects(const Material& m, const PathState& state) const;
   // The mirror rays of a packet's lanes lanes[0, count) (MirrorReflects), traced as a packet
   // of their own; each lane's colour gains kr times what its ray sees. Reflection's lone ray
