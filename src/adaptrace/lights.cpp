@@ -1,11 +1,8 @@
 #include <adaptrace/lights.h>
+#include <adaptrace/simd_lanes.h>
 
 #include <array>
 #include <cstring>
-
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
 
 namespace adaptrace {
 
@@ -56,70 +53,7 @@ float PolygonFormFactorSum(const std::array<Vec3, N>& vertices, int count, const
 }
 
 #if defined(__SSE2__)
-// The lane operations below for four floats (SSE) and, where the code is built for AVX,
-// eight: one template of each formula for both widths, so they give the same bits.
-inline __m128 Add(__m128 a, __m128 b) { return _mm_add_ps(a, b); }
-inline __m128 Sub(__m128 a, __m128 b) { return _mm_sub_ps(a, b); }
-inline __m128 Mul(__m128 a, __m128 b) { return _mm_mul_ps(a, b); }
-inline __m128 Min(__m128 a, __m128 b) { return _mm_min_ps(a, b); }
-inline __m128 Max(__m128 a, __m128 b) { return _mm_max_ps(a, b); }
-inline __m128 And(__m128 a, __m128 b) { return _mm_and_ps(a, b); }
-inline __m128 AndNot(__m128 a, __m128 b) { return _mm_andnot_ps(a, b); }
-inline __m128 Or(__m128 a, __m128 b) { return _mm_or_ps(a, b); }
-inline __m128 Greater(__m128 a, __m128 b) { return _mm_cmpgt_ps(a, b); }
-inline __m128 Less(__m128 a, __m128 b) { return _mm_cmplt_ps(a, b); }
-inline __m128 GreaterOrEqual(__m128 a, __m128 b) { return _mm_cmpge_ps(a, b); }
-inline __m128 RsqrtEstimate(__m128 a) { return _mm_rsqrt_ps(a); }
-inline __m128 RcpEstimate(__m128 a) { return _mm_rcp_ps(a); }
-inline int Mask(__m128 a) { return _mm_movemask_ps(a); }
-template <class V>
-V Splat(float v);
-template <>
-inline __m128 Splat<__m128>(float v) {
-  return _mm_set1_ps(v);
-}
-// v[index[k]] in lane k, put together in registers: through a stack array, scalar stores
-// and a vector load stalled on store forwarding.
-template <class V>
-V Gather(const float* v, const int* index);
-template <>
-inline __m128 Gather<__m128>(const float* v, const int* i) {
-  return _mm_setr_ps(v[i[0]], v[i[1]], v[i[2]], v[i[3]]);
-}
-template <class V>
-V AllTrue();
-template <>
-inline __m128 AllTrue<__m128>() {
-  return _mm_castsi128_ps(_mm_set1_epi32(-1));
-}
-#if defined(__AVX__)
-inline __m256 Add(__m256 a, __m256 b) { return _mm256_add_ps(a, b); }
-inline __m256 Sub(__m256 a, __m256 b) { return _mm256_sub_ps(a, b); }
-inline __m256 Mul(__m256 a, __m256 b) { return _mm256_mul_ps(a, b); }
-inline __m256 Min(__m256 a, __m256 b) { return _mm256_min_ps(a, b); }
-inline __m256 Max(__m256 a, __m256 b) { return _mm256_max_ps(a, b); }
-inline __m256 And(__m256 a, __m256 b) { return _mm256_and_ps(a, b); }
-inline __m256 AndNot(__m256 a, __m256 b) { return _mm256_andnot_ps(a, b); }
-inline __m256 Or(__m256 a, __m256 b) { return _mm256_or_ps(a, b); }
-inline __m256 Greater(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GT_OS); }
-inline __m256 Less(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_LT_OS); }
-inline __m256 GreaterOrEqual(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _CMP_GE_OS); }
-inline __m256 RsqrtEstimate(__m256 a) { return _mm256_rsqrt_ps(a); }
-inline __m256 RcpEstimate(__m256 a) { return _mm256_rcp_ps(a); }
-inline int Mask(__m256 a) { return _mm256_movemask_ps(a); }
-template <>
-inline __m256 Splat<__m256>(float v) {
-  return _mm256_set1_ps(v);
-}
-template <>
-inline __m256 Gather<__m256>(const float* v, const int* i) {
-  return _mm256_setr_ps(v[i[0]], v[i[1]], v[i[2]], v[i[3]], v[i[4]], v[i[5]], v[i[6]], v[i[7]]);
-}
-template <>
-inline __m256 AllTrue<__m256>() {
-  return _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-}
-#endif
+using namespace simd;
 
 // 1/sqrt(a) and 1/a to ~23 bits: the hardware estimate refined by one Newton step, much
 // shorter latency than a square root followed by a division.

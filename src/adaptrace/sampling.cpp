@@ -1,11 +1,9 @@
 #include <adaptrace/sampling.h>
+#include <adaptrace/simd_lanes.h>
 
 #include <algorithm>
 #include <cmath>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <cstring>
 
 namespace adaptrace {
 
@@ -57,118 +55,129 @@ constexpr int kMaxLobesPerCall = 16;  // per-lane lobes: frames made this many a
 
 #if defined(__SSE2__)
 namespace {
-
-__m128 Splat(float v) { return _mm_set1_ps(v); }
-__m128 Select(__m128 mask, __m128 a, __m128 b) {
-  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-}
+using namespace simd;
 
 // log2(x) for finite x > 0 (normal), within about 1e-7 of its magnitude.
-__m128 Log2Lanes(__m128 x) {
-  const __m128i bits = _mm_castps_si128(x);
-  __m128i exponent = _mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127));
-  __m128 m = _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)),
-                                           _mm_set1_epi32(0x3f800000)));  // in [1, 2)
+template <class V>
+V Log2Lanes(V x) {
+  using I = IntLanes<V>;
+  const I bits = Bits(x);
+  I exponent = Sub(ShiftRight<23>(bits), SplatInt<I>(127));
+  V m = FromBits(Or(And(bits, SplatInt<I>(0x007fffff)), SplatInt<I>(0x3f800000)));  // [1, 2)
   // Into [sqrt(1/2), sqrt(2)): t below stays within 0.172.
-  const __m128 high = _mm_cmpgt_ps(m, Splat(1.41421356f));
-  m = Select(high, _mm_mul_ps(m, Splat(0.5f)), m);
-  exponent = _mm_sub_epi32(exponent, _mm_castps_si128(high));  // high lanes are -1: one up
+  const V high = Greater(m, Splat<V>(1.41421356f));
+  m = Select(high, Mul(m, Splat<V>(0.5f)), m);
+  exponent = Sub(exponent, Bits(high));  // high lanes are -1: one up
   // ln(m) = 2 atanh(t) with t = (m - 1) / (m + 1).
-  const __m128 t = _mm_div_ps(_mm_sub_ps(m, Splat(1)), _mm_add_ps(m, Splat(1)));
-  const __m128 t2 = _mm_mul_ps(t, t);
-  __m128 series = _mm_add_ps(Splat(1.0f / 7), _mm_mul_ps(t2, Splat(1.0f / 9)));
-  series = _mm_add_ps(Splat(1.0f / 5), _mm_mul_ps(t2, series));
-  series = _mm_add_ps(Splat(1.0f / 3), _mm_mul_ps(t2, series));
-  series = _mm_add_ps(Splat(1), _mm_mul_ps(t2, series));
-  const __m128 ln_m = _mm_mul_ps(_mm_mul_ps(Splat(2), t), series);
-  return _mm_add_ps(_mm_cvtepi32_ps(exponent), _mm_mul_ps(ln_m, Splat(1.44269504f)));
+  const V t = Div(Sub(m, Splat<V>(1)), Add(m, Splat<V>(1)));
+  const V t2 = Mul(t, t);
+  V series = Add(Splat<V>(1.0f / 7), Mul(t2, Splat<V>(1.0f / 9)));
+  series = Add(Splat<V>(1.0f / 5), Mul(t2, series));
+  series = Add(Splat<V>(1.0f / 3), Mul(t2, series));
+  series = Add(Splat<V>(1), Mul(t2, series));
+  const V ln_m = Mul(Mul(Splat<V>(2), t), series);
+  return Add(ToFloat(exponent), Mul(ln_m, Splat<V>(1.44269504f)));
 }
 
 // 2^y - 1 for y in [-126, 0], within about 1e-7 of 2^y: 2^k (e^x - 1) + (2^k - 1) with k
 // the nearest integer and x = (y - k) ln 2, exact in e^x - 1 when k = 0.
-__m128 Exp2Minus1Lanes(__m128 y) {
-  const __m128i k = _mm_cvtps_epi32(y);
-  const __m128 x = _mm_mul_ps(_mm_sub_ps(y, _mm_cvtepi32_ps(k)), Splat(0.693147181f));
-  __m128 series = _mm_add_ps(Splat(1.0f / 720), _mm_mul_ps(x, Splat(1.0f / 5040)));
-  series = _mm_add_ps(Splat(1.0f / 120), _mm_mul_ps(x, series));
-  series = _mm_add_ps(Splat(1.0f / 24), _mm_mul_ps(x, series));
-  series = _mm_add_ps(Splat(1.0f / 6), _mm_mul_ps(x, series));
-  series = _mm_add_ps(Splat(1.0f / 2), _mm_mul_ps(x, series));
-  series = _mm_add_ps(Splat(1), _mm_mul_ps(x, series));
-  const __m128 expm1_x = _mm_mul_ps(x, series);
-  const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_add_epi32(k, _mm_set1_epi32(127)), 23));
-  return _mm_add_ps(_mm_mul_ps(scale, expm1_x), _mm_sub_ps(scale, Splat(1)));
+template <class V>
+V Exp2Minus1Lanes(V y) {
+  using I = IntLanes<V>;
+  const I k = RoundToInt(y);
+  const V x = Mul(Sub(y, ToFloat(k)), Splat<V>(0.693147181f));
+  V series = Add(Splat<V>(1.0f / 720), Mul(x, Splat<V>(1.0f / 5040)));
+  series = Add(Splat<V>(1.0f / 120), Mul(x, series));
+  series = Add(Splat<V>(1.0f / 24), Mul(x, series));
+  series = Add(Splat<V>(1.0f / 6), Mul(x, series));
+  series = Add(Splat<V>(1.0f / 2), Mul(x, series));
+  series = Add(Splat<V>(1), Mul(x, series));
+  const V expm1_x = Mul(x, series);
+  const V scale = FromBits(ShiftLeft<23>(Add(k, SplatInt<I>(127))));
+  return Add(Mul(scale, expm1_x), Sub(scale, Splat<V>(1)));
 }
 
 // cos and sin of 2 pi u for u in [0, 1): quarter turn q and theta in [-pi/4, pi/4).
-void CosSinTurnLanes(__m128 u, __m128* cos_out, __m128* sin_out) {
-  const __m128 quarters = _mm_add_ps(_mm_mul_ps(u, Splat(4)), Splat(0.5f));
-  const __m128i q = _mm_cvttps_epi32(quarters);  // 0..4, the nearest quarter turn
-  const __m128 theta =
-      _mm_mul_ps(_mm_sub_ps(_mm_sub_ps(quarters, _mm_cvtepi32_ps(q)), Splat(0.5f)), Splat(kPi / 2));
-  const __m128 x2 = _mm_mul_ps(theta, theta);
-  __m128 c = _mm_add_ps(Splat(-1.0f / 720), _mm_mul_ps(x2, Splat(1.0f / 40320)));
-  c = _mm_add_ps(Splat(1.0f / 24), _mm_mul_ps(x2, c));
-  c = _mm_add_ps(Splat(-1.0f / 2), _mm_mul_ps(x2, c));
-  c = _mm_add_ps(Splat(1), _mm_mul_ps(x2, c));
-  __m128 s = _mm_add_ps(Splat(-1.0f / 5040), _mm_mul_ps(x2, Splat(1.0f / 362880)));
-  s = _mm_add_ps(Splat(1.0f / 120), _mm_mul_ps(x2, s));
-  s = _mm_add_ps(Splat(-1.0f / 6), _mm_mul_ps(x2, s));
-  s = _mm_mul_ps(theta, _mm_add_ps(Splat(1), _mm_mul_ps(x2, s)));
+template <class V>
+void CosSinTurnLanes(V u, V* cos_out, V* sin_out) {
+  using I = IntLanes<V>;
+  const V quarters = Add(Mul(u, Splat<V>(4)), Splat<V>(0.5f));
+  const I q = TruncateToInt(quarters);  // 0..4, the nearest quarter turn
+  const V theta = Mul(Sub(Sub(quarters, ToFloat(q)), Splat<V>(0.5f)), Splat<V>(kPi / 2));
+  const V x2 = Mul(theta, theta);
+  V c = Add(Splat<V>(-1.0f / 720), Mul(x2, Splat<V>(1.0f / 40320)));
+  c = Add(Splat<V>(1.0f / 24), Mul(x2, c));
+  c = Add(Splat<V>(-1.0f / 2), Mul(x2, c));
+  c = Add(Splat<V>(1), Mul(x2, c));
+  V s = Add(Splat<V>(-1.0f / 5040), Mul(x2, Splat<V>(1.0f / 362880)));
+  s = Add(Splat<V>(1.0f / 120), Mul(x2, s));
+  s = Add(Splat<V>(-1.0f / 6), Mul(x2, s));
+  s = Mul(theta, Add(Splat<V>(1), Mul(x2, s)));
   // Turn by q quarters: q odd swaps cos and sin; cos is negated for q = 1, 2 and sin for
   // q = 2, 3.
-  const __m128 swap =
-      _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(q, _mm_set1_epi32(1)), _mm_set1_epi32(1)));
-  const __m128 cos_sign =
-      _mm_castsi128_ps(_mm_slli_epi32(_mm_srli_epi32(_mm_add_epi32(q, _mm_set1_epi32(1)), 1), 31));
-  const __m128 sin_sign = _mm_castsi128_ps(_mm_slli_epi32(_mm_srli_epi32(q, 1), 31));
-  *cos_out = _mm_xor_ps(Select(swap, s, c), cos_sign);
-  *sin_out = _mm_xor_ps(Select(swap, c, s), sin_sign);
+  const I one = SplatInt<I>(1);
+  const V swap = FromBits(Equal(And(q, one), one));
+  const V cos_sign = FromBits(ShiftLeft<31>(ShiftRight<1>(Add(q, one))));
+  const V sin_sign = FromBits(ShiftLeft<31>(ShiftRight<1>(q)));
+  *cos_out = Xor(Select(swap, s, c), cos_sign);
+  *sin_out = Xor(Select(swap, c, s), sin_sign);
+}
+
+// Lobe samples [i0, i0 + width) of SampleLobes; past `count` they repeat the last sample
+// (and are not written).
+// kOneLobe: every sample has lobe 0's frame and power (splatted rather than gathered).
+template <class V, bool kOneLobe, class FrameOf, class InversePowerOf>
+void SampleLobeLanes(const FrameOf& frame_of, const InversePowerOf& inverse_power_of, const Vec2* u,
+                     int i0, int count, Vec3* directions) {
+  constexpr int kWidth = sizeof(V) / sizeof(float);
+  int lane[kWidth];
+  for (int k = 0; k < kWidth; ++k) lane[k] = std::min(i0 + k, count - 1);
+  const auto lanes_of = [&](const auto& value_of) {
+    return kOneLobe ? Splat<V>(value_of(0)) : LanesOf<V>(lane, value_of);
+  };
+  const V ux = LanesOf<V>(lane, [&](int i) { return u[i].x; });
+  const V uy = LanesOf<V>(lane, [&](int i) { return u[i].y; });
+  // 2^y - 1 = cos(alpha) - 1; at u = 0 cos(alpha) is 0 (log2 would be -inf).
+  const V zero = Equal(ux, Splat<V>(0));
+  const V power = lanes_of([&](int i) { return inverse_power_of(i); });
+  const V cos_minus_1 = Select(
+      zero, Splat<V>(-1), Exp2Minus1Lanes(Mul(Log2Lanes(Select(zero, Splat<V>(1), ux)), power)));
+  const V cos_alpha = Add(Splat<V>(1), cos_minus_1);
+  const V sin2 = Mul(Sub(Splat<V>(0), cos_minus_1), Add(Splat<V>(2), cos_minus_1));
+  const V sin_alpha = Sqrt(Max(sin2, Splat<V>(0)));
+  V cos_phi, sin_phi;
+  CosSinTurnLanes(uy, &cos_phi, &sin_phi);
+  const V lx = Mul(sin_alpha, cos_phi), ly = Mul(sin_alpha, sin_phi);
+  alignas(32) float world[3][kWidth];
+  for (int c = 0; c < 3; ++c) {
+    const V s = lanes_of([&](int i) { return frame_of(i).s[c]; });
+    const V t = lanes_of([&](int i) { return frame_of(i).t[c]; });
+    const V n = lanes_of([&](int i) { return frame_of(i).n[c]; });
+    const V w = Add(Add(Mul(s, lx), Mul(t, ly)), Mul(n, cos_alpha));
+    std::memcpy(world[c], &w, sizeof(V));
+  }
+  for (int k = 0; k < kWidth && i0 + k < count; ++k)
+    directions[i0 + k] = {world[0][k], world[1][k], world[2][k]};
 }
 
 }  // namespace
 #endif
 
 namespace {
-// Lobe sample i around frame_of(i) with power inverse_power_of(i) = 1 / (exponent + 1).
-template <class FrameOf, class InversePowerOf>
+// Lobe sample i around frame_of(i) with power inverse_power_of(i) = 1 / (exponent + 1);
+// kOneLobe: the same for every i.
+template <bool kOneLobe, class FrameOf, class InversePowerOf>
 void SampleLobes(const FrameOf& frame_of, const InversePowerOf& inverse_power_of, const Vec2* u,
                  int count, Vec3* directions) {
-#if defined(__SSE2__)
-  for (int i0 = 0; i0 < count; i0 += 4) {
-    // Four lanes from i0; past `count` they repeat the last sample (and are not written).
-    const int lane[4] = {i0, std::min(i0 + 1, count - 1), std::min(i0 + 2, count - 1),
-                         std::min(i0 + 3, count - 1)};
-    const auto load = [&](const auto& value_of) {
-      return _mm_setr_ps(value_of(lane[0]), value_of(lane[1]), value_of(lane[2]),
-                         value_of(lane[3]));
-    };
-    const __m128 ux = load([&](int i) { return u[i].x; });
-    const __m128 uy = load([&](int i) { return u[i].y; });
-    // 2^y - 1 = cos(alpha) - 1; at u = 0 cos(alpha) is 0 (log2 would be -inf).
-    const __m128 zero = _mm_cmpeq_ps(ux, _mm_setzero_ps());
-    const __m128 cos_minus_1 =
-        Select(zero, Splat(-1),
-               Exp2Minus1Lanes(_mm_mul_ps(Log2Lanes(Select(zero, Splat(1), ux)),
-                                          load([&](int i) { return inverse_power_of(i); }))));
-    const __m128 cos_alpha = _mm_add_ps(Splat(1), cos_minus_1);
-    const __m128 sin2 =
-        _mm_mul_ps(_mm_sub_ps(_mm_setzero_ps(), cos_minus_1), _mm_add_ps(Splat(2), cos_minus_1));
-    const __m128 sin_alpha = _mm_sqrt_ps(_mm_max_ps(sin2, _mm_setzero_ps()));
-    __m128 cos_phi, sin_phi;
-    CosSinTurnLanes(uy, &cos_phi, &sin_phi);
-    const __m128 lx = _mm_mul_ps(sin_alpha, cos_phi), ly = _mm_mul_ps(sin_alpha, sin_phi);
-    alignas(16) float world[3][4];
-    for (int c = 0; c < 3; ++c) {
-      const __m128 s = load([&](int i) { return frame_of(i).s[c]; });
-      const __m128 t = load([&](int i) { return frame_of(i).t[c]; });
-      const __m128 n = load([&](int i) { return frame_of(i).n[c]; });
-      _mm_store_ps(world[c], _mm_add_ps(_mm_add_ps(_mm_mul_ps(s, lx), _mm_mul_ps(t, ly)),
-                                        _mm_mul_ps(n, cos_alpha)));
-    }
-    for (int k = 0; k < 4 && i0 + k < count; ++k)
-      directions[i0 + k] = {world[0][k], world[1][k], world[2][k]};
-  }
+#if defined(__AVX2__)
+  int i0 = 0;
+  for (; i0 + 4 < count; i0 += 8)  // eight lanes while more than four are left
+    SampleLobeLanes<__m256, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
+  if (i0 < count)
+    SampleLobeLanes<__m128, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
+#elif defined(__SSE2__)
+  for (int i0 = 0; i0 < count; i0 += 4)
+    SampleLobeLanes<__m128, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
 #else
   for (int i = 0; i < count; ++i) {
     const float cos_alpha = std::pow(u[i].x, inverse_power_of(i));
@@ -185,8 +194,8 @@ void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count
                       Vec3* directions) {
   const Frame frame = Frame::FromNormal(axis);
   const float inverse_power = 1.0f / (exponent + 1.0f);
-  SampleLobes([&](int) -> const Frame& { return frame; }, [&](int) { return inverse_power; }, u,
-              count, directions);
+  SampleLobes<true>([&](int) -> const Frame& { return frame; }, [&](int) { return inverse_power; },
+                    u, count, directions);
 }
 
 void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, int count,
@@ -200,8 +209,8 @@ void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, i
       frames[i] = Frame::FromNormal(axes[i0 + i]);
       inverse_powers[i] = 1.0f / (exponents[i0 + i] + 1.0f);
     }
-    SampleLobes([&](int i) -> const Frame& { return frames[i]; },
-                [&](int i) { return inverse_powers[i]; }, u + i0, n, directions + i0);
+    SampleLobes<false>([&](int i) -> const Frame& { return frames[i]; },
+                       [&](int i) { return inverse_powers[i]; }, u + i0, n, directions + i0);
   }
 }
 
