@@ -11,7 +11,9 @@
 #include <adaptrace/scene_file.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <string>
 
 namespace adaptrace {
@@ -198,6 +200,28 @@ TEST(OccludedPacket, AgreesWithSingleRays) {
   }
   EXPECT_GT(occluded_count, checked / 20);
   EXPECT_LT(occluded_count, checked - checked / 20);
+}
+
+// The packet's finite check (before lane by lane Finite): any NaN or infinity in any channel
+// of any of the first `count` colours, and nothing past them, makes it false.
+TEST(AllFinite, FindsEveryNonFiniteChannel) {
+  const float bad[] = {std::numeric_limits<float>::quiet_NaN(),
+                       std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity()};
+  for (int count = 0; count <= kLanes; ++count) {
+    Rgb colours[kLanes + 1];
+    for (int i = 0; i <= kLanes; ++i) colours[i] = Rgb(1e30f * static_cast<float>(i), -1.0f, 0.5f);
+    colours[count] = Rgb(bad[0]);  // past the end: not looked at
+    EXPECT_TRUE(AllFinite(colours, count)) << count;
+    for (int i = 0; i < count; ++i)
+      for (int channel = 0; channel < 3; ++channel)
+        for (float value : bad) {
+          Rgb with_bad[kLanes + 1];
+          std::copy(colours, colours + kLanes + 1, with_bad);
+          (channel == 0 ? with_bad[i].x : channel == 1 ? with_bad[i].y : with_bad[i].z) = value;
+          EXPECT_FALSE(AllFinite(with_bad, count)) << count << " " << i << " " << channel;
+        }
+  }
 }
 
 }  // namespace

@@ -7,6 +7,12 @@
 #include <adaptrace/sampling.h>
 
 #include <cassert>
+#include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace adaptrace {
 
@@ -15,6 +21,29 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
   const float distance = kRayOffsetPerScale * hit.scale + 1e-30f;
   const Vec3 offset = face_normal * distance;
   return Dot(direction, face_normal) >= 0 ? hit.point + offset : hit.point - offset;
+}
+
+// A float is not finite when its exponent bits are all set: four floats at a time.
+bool AllFinite(const Rgb* colours, int count) {
+  static_assert(sizeof(Rgb) == 3 * sizeof(float));
+  const char* bytes = reinterpret_cast<const char*>(colours);
+  const int floats = 3 * count;
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  __m128i any = _mm_setzero_si128();
+  for (; k + 4 <= floats; k += 4) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * k));
+    any = _mm_or_si128(any, _mm_cmpeq_epi32(_mm_and_si128(v, exponent), exponent));
+  }
+  if (_mm_movemask_epi8(any) != 0) return false;
+#endif
+  for (; k < floats; ++k) {
+    float v;
+    std::memcpy(&v, bytes + 4 * k, sizeof v);
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -168,6 +197,8 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
       TraceMirrorBounces(rays, sp, face_normal, mirrored, mirrored_count, paths, counts, state,
                          colours);
   }
+  if (AllFinite(colours, count)) [[likely]]
+    return;
   for (int i = 0; i < count; ++i) colours[i] = Finite(colours[i], *counts[i]);
 }
 

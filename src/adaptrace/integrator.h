@@ -120,6 +120,10 @@ class Integrator {
   bool draws_from_paths_;
 };
 
+// Whether every channel of colours[0, count) is finite: ShadePacket's check before it goes
+// lane by lane (Integrator::Finite).
+bool AllFinite(const Rgb* colours, int count);
+
 // Where a ray leaving a surface should start so it does not hit the surface it leaves:
 // pushed off along the face normal, to the side the ray goes, by kRayOffsetPerScale times
 // the hit's scale (its coordinates, the sphere's radius, the triangle's size): enough to
