@@ -1,4 +1,5 @@
 #include <adaptrace/accelerator.h>
+#include <adaptrace/simd_lanes.h>
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -335,17 +336,41 @@ bool Accelerator::Occluded(const Ray& ray) const {
 }
 
 namespace {
-void FillPacketRays(const Ray* rays, int count, int* valid, RTCRay8* packet) {
+// The lanes' mask, id and flags, and `valid`, as Embree reads them.
+void FillPacketConstants(const bool* active, int* valid, RTCRay8* packet) {
+  simd::StoreValidLanes(active, valid);
+#if defined(__AVX__)
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->mask), _mm256_set1_epi32(-1));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->id),
+                      _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->flags), _mm256_setzero_si256());
+#else
   for (int i = 0; i < Accelerator::kPacketSize; ++i) {
-    valid[i] = i < count ? -1 : 0;
-    const Ray& r = rays[i < count ? i : 0];
-    packet->org_x[i] = r.origin.x, packet->org_y[i] = r.origin.y, packet->org_z[i] = r.origin.z;
-    packet->dir_x[i] = r.direction.x, packet->dir_y[i] = r.direction.y;
-    packet->dir_z[i] = r.direction.z;
-    packet->tnear[i] = r.tmin, packet->tfar[i] = r.tmax, packet->time[i] = r.time;
     packet->mask[i] = 0xffffffffu, packet->id[i] = static_cast<unsigned>(i);
     packet->flags[i] = 0;
   }
+#endif
+}
+
+// Rays [0, count) into the packet's lanes (the others repeat ray 0 and are not valid). Each
+// field is put together in registers and stored at once (StoreEightLanes): Embree reads them
+// as vectors.
+void FillPacketRays(const Ray* rays, int count, int* valid, RTCRay8* packet) {
+  static_assert(Accelerator::kPacketSize == 8);
+  int lane[8];
+  bool active[8];
+  for (int i = 0; i < 8; ++i) lane[i] = i < count ? i : 0, active[i] = i < count;
+  using simd::StoreEightLanes;
+  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.x; }, packet->org_x);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.y; }, packet->org_y);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.z; }, packet->org_z);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.x; }, packet->dir_x);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.y; }, packet->dir_y);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.z; }, packet->dir_z);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].tmin; }, packet->tnear);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].tmax; }, packet->tfar);
+  StoreEightLanes(lane, [rays](int i) { return rays[i].time; }, packet->time);
+  FillPacketConstants(active, valid, packet);
 }
 
 void FillPacket(const Ray* rays, int count, int* valid, RTCRayHit8* packet) {
@@ -381,20 +406,18 @@ void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool
   }
   alignas(32) int valid[kPacketSize];
   alignas(32) RTCRay8 packet;
-  constexpr size_t kLaneBytes = sizeof(float) * kPacketSize;
-  std::memcpy(packet.org_x, rays.origin_x, kLaneBytes);
-  std::memcpy(packet.org_y, rays.origin_y, kLaneBytes);
-  std::memcpy(packet.org_z, rays.origin_z, kLaneBytes);
-  std::memcpy(packet.dir_x, rays.direction_x, kLaneBytes);
-  std::memcpy(packet.dir_y, rays.direction_y, kLaneBytes);
-  std::memcpy(packet.dir_z, rays.direction_z, kLaneBytes);
-  std::memcpy(packet.tnear, rays.tmin, kLaneBytes);
-  std::memcpy(packet.tfar, rays.tmax, kLaneBytes);
-  std::memcpy(packet.time, rays.time, kLaneBytes);
-  for (int i = 0; i < kPacketSize; ++i) {
-    valid[i] = active[i] ? -1 : 0;
-    packet.mask[i] = 0xffffffffu, packet.id[i] = static_cast<unsigned>(i), packet.flags[i] = 0;
-  }
+  // Whole vectors (memcpy moved halves, which Embree's whole-vector loads could not forward).
+  using simd::CopyEightLanes;
+  CopyEightLanes(rays.origin_x, packet.org_x);
+  CopyEightLanes(rays.origin_y, packet.org_y);
+  CopyEightLanes(rays.origin_z, packet.org_z);
+  CopyEightLanes(rays.direction_x, packet.dir_x);
+  CopyEightLanes(rays.direction_y, packet.dir_y);
+  CopyEightLanes(rays.direction_z, packet.dir_z);
+  CopyEightLanes(rays.tmin, packet.tnear);
+  CopyEightLanes(rays.tmax, packet.tfar);
+  CopyEightLanes(rays.time, packet.time);
+  FillPacketConstants(active, valid, &packet);
   TraceOccluded8(impl_->rtc_scene, valid, &packet, occluded);
 }
 

@@ -4,6 +4,7 @@
 #include <adaptrace/lights.h>
 #include <adaptrace/materials.h>
 #include <adaptrace/sample_streams.h>
+#include <adaptrace/simd_lanes.h>
 
 #include <optional>
 
@@ -242,11 +243,20 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   const float target_scale = MaxAbsComponent(target);
   // The points as coordinate arrays; lanes past `count` repeat the last point.
   alignas(32) float px[kLanes], py[kLanes], pz[kLanes], nx[kLanes], ny[kLanes], nz[kLanes];
-  for (int i = 0; i < kLanes; ++i) {
-    const ShadingPoint& p = sp[std::min(i, count - 1)];
-    px[i] = p.point.x, py[i] = p.point.y, pz[i] = p.point.z;
-    nx[i] = p.normal.x, ny[i] = p.normal.y, nz[i] = p.normal.z;
-  }
+  RayPacket rays;
+  int lane[kLanes];
+  for (int i = 0; i < kLanes; ++i) lane[i] = std::min(i, count - 1);
+  using simd::StoreEightLanes;
+  StoreEightLanes(lane, [&](int i) { return sp[i].point.x; }, px);
+  StoreEightLanes(lane, [&](int i) { return sp[i].point.y; }, py);
+  StoreEightLanes(lane, [&](int i) { return sp[i].point.z; }, pz);
+  StoreEightLanes(lane, [&](int i) { return sp[i].normal.x; }, nx);
+  StoreEightLanes(lane, [&](int i) { return sp[i].normal.y; }, ny);
+  StoreEightLanes(lane, [&](int i) { return sp[i].normal.z; }, nz);
+  StoreEightLanes(lane, [&](int i) { return sp[i].origin.x; }, rays.origin_x);
+  StoreEightLanes(lane, [&](int i) { return sp[i].origin.y; }, rays.origin_y);
+  StoreEightLanes(lane, [&](int i) { return sp[i].origin.z; }, rays.origin_z);
+  StoreEightLanes(lane, [&](int i) { return sp[i].time; }, rays.time);
   // QuadLightReaches and SampleQuadLightPoint's geometry of the centre, lane by lane in the
   // scalar code's operation order (the compiler vectorises these loops).
   alignas(32) float inverse_distance[kLanes], weight[kLanes];
@@ -271,14 +281,8 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   }
   // Shadow rays of the lanes whose centre is above the horizon, as one packet (as in
   // Visible()); the others fall back to the scalar method.
-  RayPacket rays;
   bool shoot[kLanes];
   int ray_count = 0;
-  for (int i = 0; i < kLanes; ++i) {
-    const ShadingPoint& p = sp[std::min(i, count - 1)];
-    rays.origin_x[i] = p.origin.x, rays.origin_y[i] = p.origin.y, rays.origin_z[i] = p.origin.z;
-    rays.time[i] = p.time;
-  }
   for (int i = 0; i < kLanes; ++i) {
     rays.direction_x[i] = target.x - rays.origin_x[i];
     rays.direction_y[i] = target.y - rays.origin_y[i];

@@ -5,7 +5,8 @@
 // for the bit tricks of log2, exp2 and turning by quarter turns; eight of them need AVX2.
 //
 // Only for x86 builds with SSE2: callers guard their vector code with __SSE2__ (and
-// __AVX__ / __AVX2__ for the wide forms) and keep a scalar form beside it.
+// __AVX__ / __AVX2__ for the wide forms) and keep a scalar form beside it. StoreEightLanes
+// (at the end) is for every build.
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -159,3 +160,43 @@ using IntLanes = decltype(Bits(std::declval<V>()));
 }  // namespace adaptrace::simd
 
 #endif
+
+namespace adaptrace::simd {
+
+// out[k] = value_of(lane[k]) for k < 8, for arrays that are then read as whole vectors (by
+// the vectorised loops, or by Embree's packet kernels): put together in registers and stored
+// at once where built for AVX, since eight scalar stores read back by one vector load stall
+// on store forwarding.
+template <class ValueOf>
+inline void StoreEightLanes(const int* lane, const ValueOf& value_of, float* out) {
+#if defined(__AVX__)
+  _mm256_storeu_ps(out, LanesOf<__m256>(lane, value_of));
+#else
+  for (int k = 0; k < 8; ++k) out[k] = value_of(lane[k]);
+#endif
+}
+
+
+// to[0, 8) = from[0, 8) as one vector where built for AVX (see StoreEightLanes).
+inline void CopyEightLanes(const float* from, float* to) {
+#if defined(__AVX__)
+  _mm256_storeu_ps(to, _mm256_loadu_ps(from));
+#else
+  for (int k = 0; k < 8; ++k) to[k] = from[k];
+#endif
+}
+
+// Embree's valid mask of a packet: -1 where active[k], else 0, stored as one vector where
+// built for AVX (see StoreEightLanes).
+inline void StoreValidLanes(const bool* active, int* valid) {
+#if defined(__AVX__)
+  const auto bits = [active](int k) { return active[k] ? -1.0f : 0.0f; };
+  const int lane[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const __m256 all_ones = _mm256_cmp_ps(LanesOf<__m256>(lane, bits), _mm256_setzero_ps(), _CMP_LT_OQ);
+  _mm256_storeu_ps(reinterpret_cast<float*>(valid), all_ones);
+#else
+  for (int k = 0; k < 8; ++k) valid[k] = active[k] ? -1 : 0;
+#endif
+}
+
+}  // namespace adaptrace::simd
