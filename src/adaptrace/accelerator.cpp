@@ -3,7 +3,9 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -264,13 +266,27 @@ struct Accelerator::Impl {
     if (record.moving)
       scale = std::max(scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
     scale = std::max(scale, MaxAbsComponent(point));
-    hit->t = t;
-    hit->point = point;
-    hit->geometric_normal = geometric_normal;
-    hit->shading_normal = shading_normal;
-    hit->material = material;
-    hit->light = light;
-    hit->scale = scale;
+    StoreHit({t, point, geometric_normal, shading_normal, material, light, scale}, hit);
+  }
+
+  // The hit in three stores where built for AVX (its first eight floats, the next four, the
+  // scale): shading loads pairs of its floats, and a load spanning two separate scalar stores
+  // cannot be forwarded from them (it stalls until they reach the cache).
+  static void StoreHit(const SurfaceHit& h, SurfaceHit* out) {
+#if defined(__AVX__)
+    static_assert(offsetof(SurfaceHit, shading_normal) == 28 && offsetof(SurfaceHit, light) == 44 &&
+                  offsetof(SurfaceHit, scale) == 48);
+    auto* floats = reinterpret_cast<float*>(out);
+    _mm256_storeu_ps(
+        floats, _mm256_setr_ps(h.t, h.point.x, h.point.y, h.point.z, h.geometric_normal.x,
+                               h.geometric_normal.y, h.geometric_normal.z, h.shading_normal.x));
+    _mm_storeu_ps(floats + 8,
+                  _mm_setr_ps(h.shading_normal.y, h.shading_normal.z,
+                              std::bit_cast<float>(h.material), std::bit_cast<float>(h.light)));
+    out->scale = h.scale;
+#else
+    *out = h;
+#endif
   }
 };
 
@@ -361,15 +377,24 @@ void FillPacketRays(const Ray* rays, int count, int* valid, RTCRay8* packet) {
   bool active[8];
   for (int i = 0; i < 8; ++i) lane[i] = i < count ? i : 0, active[i] = i < count;
   using simd::StoreEightLanes;
-  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.x; }, packet->org_x);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.y; }, packet->org_y);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].origin.z; }, packet->org_z);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.x; }, packet->dir_x);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.y; }, packet->dir_y);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].direction.z; }, packet->dir_z);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].tmin; }, packet->tnear);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].tmax; }, packet->tfar);
-  StoreEightLanes(lane, [rays](int i) { return rays[i].time; }, packet->time);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].origin.x; }, packet->org_x);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].origin.y; }, packet->org_y);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].origin.z; }, packet->org_z);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].direction.x; }, packet->dir_x);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].direction.y; }, packet->dir_y);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].direction.z; }, packet->dir_z);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].tmin; }, packet->tnear);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].tmax; }, packet->tfar);
+  StoreEightLanes(
+      lane, [rays](int i) { return rays[i].time; }, packet->time);
   FillPacketConstants(active, valid, packet);
 }
 

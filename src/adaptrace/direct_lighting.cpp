@@ -247,16 +247,26 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   int lane[kLanes];
   for (int i = 0; i < kLanes; ++i) lane[i] = std::min(i, count - 1);
   using simd::StoreEightLanes;
-  StoreEightLanes(lane, [&](int i) { return sp[i].point.x; }, px);
-  StoreEightLanes(lane, [&](int i) { return sp[i].point.y; }, py);
-  StoreEightLanes(lane, [&](int i) { return sp[i].point.z; }, pz);
-  StoreEightLanes(lane, [&](int i) { return sp[i].normal.x; }, nx);
-  StoreEightLanes(lane, [&](int i) { return sp[i].normal.y; }, ny);
-  StoreEightLanes(lane, [&](int i) { return sp[i].normal.z; }, nz);
-  StoreEightLanes(lane, [&](int i) { return sp[i].origin.x; }, rays.origin_x);
-  StoreEightLanes(lane, [&](int i) { return sp[i].origin.y; }, rays.origin_y);
-  StoreEightLanes(lane, [&](int i) { return sp[i].origin.z; }, rays.origin_z);
-  StoreEightLanes(lane, [&](int i) { return sp[i].time; }, rays.time);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].point.x; }, px);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].point.y; }, py);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].point.z; }, pz);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].normal.x; }, nx);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].normal.y; }, ny);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].normal.z; }, nz);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].origin.x; }, rays.origin_x);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].origin.y; }, rays.origin_y);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].origin.z; }, rays.origin_z);
+  StoreEightLanes(
+      lane, [&](int i) { return sp[i].time; }, rays.time);
   // QuadLightReaches and SampleQuadLightPoint's geometry of the centre, lane by lane in the
   // scalar code's operation order (the compiler vectorises these loops).
   alignas(32) float inverse_distance[kLanes], weight[kLanes];

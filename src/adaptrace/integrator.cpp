@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -55,26 +56,28 @@ Vec3 AboveSurface(const Vec3& direction, const Vec3& face_normal) {
 }
 Vec3 MirrorDirection(const ShadingPoint& sp) { return Normalize(Reflect(-sp.wo, sp.normal)); }
 // The perfect mirror's ray from sp, at the time of the ray that found sp (reflected about the
-// face normal where the shading normal would send it below the surface), counted.
-Ray MirrorRay(const ShadingPoint& sp, const Vec3& face_normal, float time, PixelCounts& counts) {
-  Ray reflected;
-  reflected.direction = MirrorDirection(sp);
-  if (Dot(reflected.direction, face_normal) <= 0)
-    reflected.direction = Reflect(-sp.wo, face_normal);
-  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
-  reflected.time = time;
+// face normal where the shading normal would send it below the surface), counted. The rays
+// below are written into *out field by field: a Ray made on the stack and then copied was
+// read back with wide loads across its scalar stores, which stall on store forwarding.
+void MirrorRay(const ShadingPoint& sp, const Vec3& face_normal, float time, PixelCounts& counts,
+               Ray* out) {
+  Vec3 direction = MirrorDirection(sp);
+  if (Dot(direction, face_normal) <= 0) direction = Reflect(-sp.wo, face_normal);
+  out->origin = sp.origin;  // on the face normal's side, as the reflected ray
+  out->direction = direction;
+  out->tmin = 0, out->tmax = std::numeric_limits<float>::infinity();
+  out->time = time;
   ++counts.rays.reflection;
   // A rough surface with glossy reflection off is a mirror; it still counts as glossy.
   if (sp.material->roughness > 0) counts.effect(Effect::kGlossy).AddPoint(1, false);
-  return reflected;
 }
 // The glossy ray from sp along lobe direction `lobe`, at the time of the ray that found sp.
-Ray GlossyRay(const ShadingPoint& sp, const Vec3& face_normal, const Vec3& lobe, float time) {
-  Ray reflected;
-  reflected.direction = AboveSurface(lobe, face_normal);
-  reflected.origin = sp.origin;  // on the face normal's side, as the reflected ray
-  reflected.time = time;
-  return reflected;
+void GlossyRay(const ShadingPoint& sp, const Vec3& face_normal, const Vec3& lobe, float time,
+               Ray* out) {
+  out->origin = sp.origin;  // on the face normal's side, as the reflected ray
+  out->direction = AboveSurface(lobe, face_normal);
+  out->tmin = 0, out->tmax = std::numeric_limits<float>::infinity();
+  out->time = time;
 }
 }  // namespace
 
@@ -247,7 +250,7 @@ void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp,
   PixelCounts* next_counts[kLanes] = {};  // (GCC cannot see that count lanes are set)
   for (int j = 0; j < count; ++j) {
     const int i = lanes[j];
-    next_rays[j] = MirrorRay(sp[i], face_normal[i], rays[i].time, *counts[i]);
+    MirrorRay(sp[i], face_normal[i], rays[i].time, *counts[i], &next_rays[j]);
     next_paths[j] = Branch(paths[i], streams::kBounce);
     next_counts[j] = counts[i];
   }
@@ -282,7 +285,7 @@ void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* s
   PixelCounts* next_counts[kLanes];
   for (int j = 0; j < count; ++j) {
     const int i = lanes[j];
-    next_rays[j] = GlossyRay(sp[i], face_normal[i], directions[j], rays[i].time);
+    GlossyRay(sp[i], face_normal[i], directions[j], rays[i].time, &next_rays[j]);
     next_paths[j] = paths[i].Child(streams::kGlossyPath);
     next_counts[j] = counts[i];
     ++counts[i]->rays.reflection;
@@ -311,7 +314,8 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
   if (ReflectsGlossy(m)) return Glossy(ray, sp, face_normal, state, random, counts);
   // Perfect mirror (also a rough material when glossy reflection is off): a lane of
   // TraceMirrorBounces, through the packet query so the ray gets the bits it gets there.
-  const Ray reflected = MirrorRay(sp, face_normal, ray.time, counts);
+  Ray reflected;
+  MirrorRay(sp, face_normal, ray.time, counts, &reflected);
   SurfaceHit hit;
   bool found;
   scene_.accelerator().IntersectPacket(&reflected, 1, &hit, &found);
@@ -351,7 +355,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       Ray rays[kLanes];
       RandomStream paths[kLanes];
       for (int j = 0; j < n; ++j) {
-        rays[j] = GlossyRay(sp, face_normal, directions[j], ray.time);
+        GlossyRay(sp, face_normal, directions[j], ray.time, &rays[j]);
         paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
       }
       counts.rays.reflection += static_cast<uint32_t>(n);

@@ -176,7 +176,6 @@ inline void StoreEightLanes(const int* lane, const ValueOf& value_of, float* out
 #endif
 }
 
-
 // to[0, 8) = from[0, 8) as one vector where built for AVX (see StoreEightLanes).
 inline void CopyEightLanes(const float* from, float* to) {
 #if defined(__AVX__)
@@ -192,7 +191,8 @@ inline void StoreValidLanes(const bool* active, int* valid) {
 #if defined(__AVX__)
   const auto bits = [active](int k) { return active[k] ? -1.0f : 0.0f; };
   const int lane[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-  const __m256 all_ones = _mm256_cmp_ps(LanesOf<__m256>(lane, bits), _mm256_setzero_ps(), _CMP_LT_OQ);
+  const __m256 all_ones =
+      _mm256_cmp_ps(LanesOf<__m256>(lane, bits), _mm256_setzero_ps(), _CMP_LT_OQ);
   _mm256_storeu_ps(reinterpret_cast<float*>(valid), all_ones);
 #else
   for (int k = 0; k < 8; ++k) valid[k] = active[k] ? -1 : 0;
