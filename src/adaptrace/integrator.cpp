@@ -86,7 +86,12 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
       settings_(settings),
       direct_(scene, settings.shadows),
       draws_from_paths_(settings.shadows.method != Method::kOff ||
-                        settings.glossy.method != Method::kOff) {}
+                        settings.glossy.method != Method::kOff),
+      max_depth_(scene.description().max_depth) {
+  for (const Material& m : scene.description().materials)
+    material_paths_.push_back({MaxComponent(m.transmissive) > 0, IsMirror(m),
+                               m.roughness > 0 && settings.glossy.method != Method::kOff});
+}
 
 Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& random,
                    PixelCounts& counts) const {
@@ -228,13 +233,11 @@ void Integrator::TraceAsPacket(const Ray* rays, int count, const RandomStream* p
 }
 
 bool Integrator::Reflects(const Material& m, const PathState& state) const {
-  return state.depth < scene_.description().max_depth && MaxComponent(m.transmissive) <= 0 &&
-         IsMirror(m);
+  const MaterialPaths& paths = PathsOf(m);
+  return state.depth < max_depth_ && !paths.transmits && paths.reflects;
 }
 
-bool Integrator::ReflectsGlossy(const Material& m) const {
-  return m.roughness > 0 && settings_.glossy.method != Method::kOff;
-}
+bool Integrator::ReflectsGlossy(const Material& m) const { return PathsOf(m).glossy; }
 
 bool Integrator::MirrorReflects(const Material& m, const PathState& state) const {
   return Reflects(m, state) && !ReflectsGlossy(m);
@@ -298,9 +301,9 @@ void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* s
 void Integrator::AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                              const Vec3& face_normal, const PathState& state,
                              const RandomStream& random, PixelCounts& counts, Rgb& radiance) const {
-  if (state.depth >= scene_.description().max_depth) return;
+  if (state.depth >= max_depth_) return;
   const Material& m = *sp.material;
-  if (MaxComponent(m.transmissive) > 0) {
+  if (PathsOf(m).transmits) {
     radiance += Dielectric(ray, hit, sp, state, random, counts);
   } else if (Reflects(m, state)) {
     radiance += Reflection(ray, sp, face_normal, state, random, counts);

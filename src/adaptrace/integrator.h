@@ -15,6 +15,8 @@
 #include <adaptrace/render_settings.h>
 #include <adaptrace/scene.h>
 
+#include <vector>
+
 namespace adaptrace {
 
 // Where on its path a ray is.
@@ -114,10 +116,23 @@ class Integrator {
   // of a packet's recursion holds a few kilobytes of stack, and max_depth may be 1000.
   static constexpr int kPacketContinuationDepth = 8;
 
+  // Where a path can go on from a surface of each material, worked out once (Reflects and
+  // AddIndirect test it for every lane). Indexed as SceneDescription::materials.
+  struct MaterialPaths {
+    bool transmits = false;  // dielectric: Dielectric
+    bool reflects = false;   // a mirror (or glossy) reflection
+    bool glossy = false;     // ReflectsGlossy: rough, with glossy reflection on
+  };
+  const MaterialPaths& PathsOf(const Material& m) const {
+    return material_paths_[&m - scene_.description().materials.data()];
+  }
+
   const Scene& scene_;
   RenderSettings settings_;
   DirectLighting direct_;
   bool draws_from_paths_;
+  int max_depth_;
+  std::vector<MaterialPaths> material_paths_;
 };
 
 // Whether every channel of colours[0, count) is finite: ShadePacket's check before it goes
