@@ -6,7 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -376,25 +375,18 @@ void FillPacketRays(const Ray* rays, int count, int* valid, RTCRay8* packet) {
   int lane[8];
   bool active[8];
   for (int i = 0; i < 8; ++i) lane[i] = i < count ? i : 0, active[i] = i < count;
-  using simd::StoreEightLanes;
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].origin.x; }, packet->org_x);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].origin.y; }, packet->org_y);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].origin.z; }, packet->org_z);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].direction.x; }, packet->dir_x);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].direction.y; }, packet->dir_y);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].direction.z; }, packet->dir_z);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].tmin; }, packet->tnear);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].tmax; }, packet->tfar);
-  StoreEightLanes(
-      lane, [rays](int i) { return rays[i].time; }, packet->time);
+  const auto store = [&](const auto& value_of, float* out) {
+    simd::StoreEightLanes(lane, value_of, out);
+  };
+  store([rays](int i) { return rays[i].origin.x; }, packet->org_x);
+  store([rays](int i) { return rays[i].origin.y; }, packet->org_y);
+  store([rays](int i) { return rays[i].origin.z; }, packet->org_z);
+  store([rays](int i) { return rays[i].direction.x; }, packet->dir_x);
+  store([rays](int i) { return rays[i].direction.y; }, packet->dir_y);
+  store([rays](int i) { return rays[i].direction.z; }, packet->dir_z);
+  store([rays](int i) { return rays[i].tmin; }, packet->tnear);
+  store([rays](int i) { return rays[i].tmax; }, packet->tfar);
+  store([rays](int i) { return rays[i].time; }, packet->time);
   FillPacketConstants(active, valid, packet);
 }
 

@@ -246,27 +246,21 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   RayPacket rays;
   int lane[kLanes];
   for (int i = 0; i < kLanes; ++i) lane[i] = std::min(i, count - 1);
-  using simd::StoreEightLanes;
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].point.x; }, px);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].point.y; }, py);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].point.z; }, pz);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].normal.x; }, nx);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].normal.y; }, ny);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].normal.z; }, nz);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].origin.x; }, rays.origin_x);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].origin.y; }, rays.origin_y);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].origin.z; }, rays.origin_z);
-  StoreEightLanes(
-      lane, [&](int i) { return sp[i].time; }, rays.time);
+  // Each array put together in registers and stored at once: the loops below read them as
+  // vectors (simd::StoreEightLanes).
+  const auto store = [&](const auto& value_of, float* out) {
+    simd::StoreEightLanes(lane, value_of, out);
+  };
+  store([sp](int i) { return sp[i].point.x; }, px);
+  store([sp](int i) { return sp[i].point.y; }, py);
+  store([sp](int i) { return sp[i].point.z; }, pz);
+  store([sp](int i) { return sp[i].normal.x; }, nx);
+  store([sp](int i) { return sp[i].normal.y; }, ny);
+  store([sp](int i) { return sp[i].normal.z; }, nz);
+  store([sp](int i) { return sp[i].origin.x; }, rays.origin_x);
+  store([sp](int i) { return sp[i].origin.y; }, rays.origin_y);
+  store([sp](int i) { return sp[i].origin.z; }, rays.origin_z);
+  store([sp](int i) { return sp[i].time; }, rays.time);
   // QuadLightReaches and SampleQuadLightPoint's geometry of the centre, lane by lane in the
   // scalar code's operation order (the compiler vectorises these loops).
   alignas(32) float inverse_distance[kLanes], weight[kLanes];
