@@ -1,11 +1,8 @@
 #include <adaptrace/camera.h>
+#include <adaptrace/simd_lanes.h>
 
 #include <algorithm>
 #include <limits>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace adaptrace {
 
@@ -28,10 +25,8 @@ Camera::Camera(const CameraDescription& d, int width, int height)
 #if defined(__SSE2__)
 namespace {
 
-__m128 Splat(float v) { return _mm_set1_ps(v); }
-__m128 Select(__m128 mask, __m128 a, __m128 b) {
-  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-}
+using simd::Select;
+constexpr auto Splat = simd::Splat<__m128>;
 
 void SampleUnitDiscLanes(__m128 u, __m128 v, __m128* disc_x, __m128* disc_y) {
   const __m128 a = _mm_sub_ps(_mm_mul_ps(Splat(2), u), Splat(1));

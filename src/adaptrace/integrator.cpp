@@ -88,9 +88,11 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
       draws_from_paths_(settings.shadows.method != Method::kOff ||
                         settings.glossy.method != Method::kOff),
       max_depth_(scene.description().max_depth) {
-  for (const Material& m : scene.description().materials)
-    material_paths_.push_back({MaxComponent(m.transmissive) > 0, IsMirror(m),
+  for (const Material& m : scene.description().materials) {
+    const bool transmits = MaxComponent(m.transmissive) > 0;
+    material_paths_.push_back({transmits, !transmits && IsMirror(m),
                                m.roughness > 0 && settings.glossy.method != Method::kOff});
+  }
 }
 
 Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& random,
@@ -233,8 +235,7 @@ void Integrator::TraceAsPacket(const Ray* rays, int count, const RandomStream* p
 }
 
 bool Integrator::Reflects(const Material& m, const PathState& state) const {
-  const MaterialPaths& paths = PathsOf(m);
-  return state.depth < max_depth_ && !paths.transmits && paths.reflects;
+  return state.depth < max_depth_ && PathsOf(m).reflects;
 }
 
 bool Integrator::ReflectsGlossy(const Material& m) const { return PathsOf(m).glossy; }

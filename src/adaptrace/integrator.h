@@ -120,7 +120,7 @@ class Integrator {
   // AddIndirect test it for every lane). Indexed as SceneDescription::materials.
   struct MaterialPaths {
     bool transmits = false;  // dielectric: Dielectric
-    bool reflects = false;   // a mirror (or glossy) reflection
+    bool reflects = false;   // opaque with a mirror (or glossy) reflection: Reflection
     bool glossy = false;     // ReflectsGlossy: rough, with glossy reflection on
   };
   const MaterialPaths& PathsOf(const Material& m) const {

@@ -124,8 +124,8 @@ void CosSinTurnLanes(V u, V* cos_out, V* sin_out) {
 }
 
 // Lobe samples [i0, i0 + width) of SampleLobes; past `count` they repeat the last sample
-// (and are not written).
-// kOneLobe: every sample has lobe 0's frame and power (splatted rather than gathered).
+// (and are not written). kOneLobe: every sample has lobe 0's frame and power, splatted
+// rather than gathered.
 template <class V, bool kOneLobe, class FrameOf, class InversePowerOf>
 void SampleLobeLanes(const FrameOf& frame_of, const InversePowerOf& inverse_power_of, const Vec2* u,
                      int i0, int count, Vec3* directions) {

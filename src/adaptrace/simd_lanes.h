@@ -189,11 +189,10 @@ inline void CopyEightLanes(const float* from, float* to) {
 // built for AVX (see StoreEightLanes).
 inline void StoreValidLanes(const bool* active, int* valid) {
 #if defined(__AVX__)
-  const auto bits = [active](int k) { return active[k] ? -1.0f : 0.0f; };
-  const int lane[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-  const __m256 all_ones =
-      _mm256_cmp_ps(LanesOf<__m256>(lane, bits), _mm256_setzero_ps(), _CMP_LT_OQ);
-  _mm256_storeu_ps(reinterpret_cast<float*>(valid), all_ones);
+  const auto mask = [active](int k) { return active[k] ? -1 : 0; };
+  _mm256_storeu_si256(
+      reinterpret_cast<__m256i*>(valid),
+      _mm256_setr_epi32(mask(0), mask(1), mask(2), mask(3), mask(4), mask(5), mask(6), mask(7)));
 #else
   for (int k = 0; k < 8; ++k) valid[k] = active[k] ? -1 : 0;
 #endif
