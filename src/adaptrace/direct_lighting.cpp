@@ -157,7 +157,7 @@ Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
   return radiance;
 }
 
-void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
+void DirectLighting::EstimatePacket(const ShadingPacket& sp, const bool* active, int count,
                                     const RandomStream* paths, PixelCounts* const* counts,
                                     Rgb* direct) const {
   const bool few_uniform = shadows_.method == Method::kUniform && shadows_.rays < RayPacket::kSize;
@@ -177,7 +177,7 @@ void DirectLighting::EstimatePacket(const ShadingPoint* sp, const bool* active, 
   }
 }
 
-void DirectLighting::UniformShadowPacket(int index, const ShadingPoint* sp, const bool* active,
+void DirectLighting::UniformShadowPacket(int index, const ShadingPacket& sp, const bool* active,
                                          int count, const RandomStream* paths,
                                          PixelCounts* const* counts, Rgb* direct) const {
   constexpr int kLanes = RayPacket::kSize;
@@ -233,7 +233,7 @@ void DirectLighting::UniformShadowPacket(int index, const ShadingPoint* sp, cons
   }
 }
 
-void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const bool* active,
+void DirectLighting::HardShadowPacket(int index, const ShadingPacket& sp, const bool* active,
                                       int count, const RandomStream* paths,
                                       PixelCounts* const* counts, Rgb* direct) const {
   constexpr int kLanes = Accelerator::kPacketSize;
@@ -241,26 +241,14 @@ void DirectLighting::HardShadowPacket(int index, const ShadingPoint* sp, const b
   const QuadLightCorners& corners = light_corners_[index];
   const Vec3 target = QuadLightPoint(light, 0.5f, 0.5f);
   const float target_scale = MaxAbsComponent(target);
-  // The points as coordinate arrays; lanes past `count` repeat the last point.
-  alignas(32) float px[kLanes], py[kLanes], pz[kLanes], nx[kLanes], ny[kLanes], nz[kLanes];
+  // The points' coordinate arrays as ShadePacket stored them (whole vectors).
+  const float *px = sp.point.x, *py = sp.point.y, *pz = sp.point.z;
+  const float *nx = sp.normal.x, *ny = sp.normal.y, *nz = sp.normal.z;
   RayPacket rays;
-  int lane[kLanes];
-  for (int i = 0; i < kLanes; ++i) lane[i] = std::min(i, count - 1);
-  // Each array put together in registers and stored at once: the loops below read them as
-  // vectors (simd::StoreEightLanes).
-  const auto store = [&](const auto& value_of, float* out) {
-    simd::StoreEightLanes(lane, value_of, out);
-  };
-  store([sp](int i) { return sp[i].point.x; }, px);
-  store([sp](int i) { return sp[i].point.y; }, py);
-  store([sp](int i) { return sp[i].point.z; }, pz);
-  store([sp](int i) { return sp[i].normal.x; }, nx);
-  store([sp](int i) { return sp[i].normal.y; }, ny);
-  store([sp](int i) { return sp[i].normal.z; }, nz);
-  store([sp](int i) { return sp[i].origin.x; }, rays.origin_x);
-  store([sp](int i) { return sp[i].origin.y; }, rays.origin_y);
-  store([sp](int i) { return sp[i].origin.z; }, rays.origin_z);
-  store([sp](int i) { return sp[i].time; }, rays.time);
+  simd::CopyEightLanes(sp.origin.x, rays.origin_x);
+  simd::CopyEightLanes(sp.origin.y, rays.origin_y);
+  simd::CopyEightLanes(sp.origin.z, rays.origin_z);
+  simd::CopyEightLanes(sp.time, rays.time);
   // QuadLightReaches and SampleQuadLightPoint's geometry of the centre, lane by lane in the
   // scalar code's operation order (the compiler vectorises these loops).
   alignas(32) float inverse_distance[kLanes], weight[kLanes];

@@ -46,6 +46,28 @@ struct ShadingPoint {
   float time;  // shutter fraction of the ray that found the point
 };
 
+// Eight 3-vectors as coordinate arrays, each read and written as a whole vector.
+struct Vec3Lanes {
+  static constexpr int kLanes = Accelerator::kPacketSize;
+  alignas(32) float x[kLanes], y[kLanes], z[kLanes];
+
+  Vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
+};
+
+// The shading points of a packet's lanes as coordinate arrays: Integrator::ShadePacket makes
+// them all at once, and the hard-shadow packet reads them as vectors. Lanes that are not
+// surfaces (or past the packet's count) hold finite stand-ins. Trivial, as RayPacket.
+struct ShadingPacket {
+  static constexpr int kLanes = Accelerator::kPacketSize;
+  Vec3Lanes point, normal, origin, wo;  // as in ShadingPoint
+  alignas(32) float time[kLanes];
+  const Material* material[kLanes];
+
+  ShadingPoint operator[](int i) const {
+    return {point[i], normal[i], origin[i], wo[i], material[i], time[i]};
+  }
+};
+
 // Sums over shadow samples of one quad light at one point; the estimate follows from them.
 struct LightSampleSums {
   float visible_weight = 0;  // sum of V_k g_k
@@ -73,7 +95,7 @@ class DirectLighting {
   // shadows the points go through the light's closed forms together (SSE lanes) and their
   // shadow rays to Embree as one packet per light; with a few uniform samples per point
   // the points' shadow rays fill packets together.
-  void EstimatePacket(const ShadingPoint* sp, const bool* active, int count,
+  void EstimatePacket(const ShadingPacket& sp, const bool* active, int count,
                       const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
   // One shadow sample of quad light `light` at light parameters (s, t); traces a shadow ray
@@ -117,11 +139,11 @@ class DirectLighting {
                           PixelCounts& counts) const;
   // The uniform method's EstimateQuadLight with fewer than 8 rays at the active points of a
   // packet, added to direct: the points' shadow rays fill whole packets together.
-  void UniformShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,
+  void UniformShadowPacket(int light, const ShadingPacket& sp, const bool* active, int count,
                            const RandomStream* paths, PixelCounts* const* counts,
                            Rgb* direct) const;
   // The hard method's EstimateQuadLight at the active points of a packet, added to direct.
-  void HardShadowPacket(int light, const ShadingPoint* sp, const bool* active, int count,
+  void HardShadowPacket(int light, const ShadingPacket& sp, const bool* active, int count,
                         const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
   const Scene& scene_;

@@ -5,6 +5,7 @@
 #include <adaptrace/materials.h>
 #include <adaptrace/sample_streams.h>
 #include <adaptrace/sampling.h>
+#include <adaptrace/simd_lanes.h>
 
 #include <cassert>
 #include <cmath>
@@ -91,7 +92,8 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
   for (const Material& m : scene.description().materials) {
     const bool transmits = MaxComponent(m.transmissive) > 0;
     material_paths_.push_back({transmits, !transmits && IsMirror(m),
-                               m.roughness > 0 && settings.glossy.method != Method::kOff});
+                               m.roughness > 0 && settings.glossy.method != Method::kOff,
+                               m.emission + m.diffuse * scene.description().ambient});
   }
 }
 
@@ -116,11 +118,19 @@ Rgb Integrator::Finite(const Rgb& radiance, PixelCounts& counts) {
   return Rgb(0.0f);
 }
 
+Rgb Integrator::SeenLight(const Ray& ray, const SurfaceHit& hit) const {
+  const float facing = Dot(hit.geometric_normal, Normalize(-ray.direction));
+  return facing > 0 ? scene_.description().quad_lights[hit.light].radiance : Rgb(0.0f);
+}
+
 bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance,
                               ShadingPoint* sp, Vec3* face_normal) const {
-  const SceneDescription& scene = scene_.description();
   if (!hit) {
-    *radiance = scene.background;
+    *radiance = scene_.description().background;
+    return false;
+  }
+  if (hit->light >= 0) {  // looking at an area light
+    *radiance = SeenLight(ray, *hit);
     return false;
   }
   // Everything in locals, stored once at the end: through the output pointers (which
@@ -128,17 +138,12 @@ bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radian
   const Vec3 wo = Normalize(-ray.direction);
   const Vec3 geometric_normal = hit->geometric_normal;
   const float facing = Dot(geometric_normal, wo);
-  if (hit->light >= 0) {  // looking at an area light: its radiance, from the front only
-    *radiance = facing > 0 ? scene.quad_lights[hit->light].radiance : Rgb(0.0f);
-    return false;
-  }
   // Surfaces are two-sided: shade with the normals turned towards the viewer.
   const Vec3 face = facing >= 0 ? geometric_normal : -geometric_normal;
   Vec3 n = hit->shading_normal;
   if (Dot(n, face) < 0) n = -n;
   const Material& m = scene_.material(hit->material);
   const Vec3 origin = OffsetRayOrigin(*hit, face, face);
-  const Rgb emitted = m.emission + m.diffuse * scene.ambient;
   const Vec3 point = hit->point;
 
   sp->point = point;
@@ -148,7 +153,116 @@ bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radian
   sp->material = &m;
   sp->time = ray.time;
   *face_normal = face;
-  *radiance = emitted;
+  *radiance = PathsOf(m).emitted;
+  return true;
+}
+
+namespace {
+// What the lanes of a packet that are not surfaces compute with: finite stand-ins.
+const Ray kIdleRay{{0, 0, 0}, {0, 0, 1}};
+const SurfaceHit kIdleHit{0, {0, 0, 0}, {0, 0, 1}, {0, 0, 1}, 0, -1, 1};
+
+#if defined(__SSE2__)
+// BeginSurface's arithmetic for lanes [first, first + width of V) of a packet (ray[i] and
+// hit[i]: lane i's, or stand-ins), with the same operations in the same order: the same bits.
+template <class V>
+void SurfaceLanes(const Ray* const* ray, const SurfaceHit* const* hit, int first, ShadingPacket& sp,
+                  Vec3Lanes& face_normal) {
+  using namespace simd;
+  constexpr int kWidth = sizeof(V) / sizeof(float);
+  int lane[kWidth];
+  for (int k = 0; k < kWidth; ++k) lane[k] = first + k;
+  const auto of = [&lane](const auto& value_of) { return LanesOf<V>(lane, value_of); };
+  const auto dot = [](V ax, V ay, V az, V bx, V by, V bz) {
+    return Add(Add(Mul(ax, bx), Mul(ay, by)), Mul(az, bz));
+  };
+  const V sign = Splat<V>(-0.0f), zero = Splat<V>(0.0f);
+  // wo = Normalize(-direction)
+  const V dx = Xor(of([ray](int i) { return ray[i]->direction.x; }), sign);
+  const V dy = Xor(of([ray](int i) { return ray[i]->direction.y; }), sign);
+  const V dz = Xor(of([ray](int i) { return ray[i]->direction.z; }), sign);
+  const V inverse_length = Div(Splat<V>(1.0f), Sqrt(dot(dx, dy, dz, dx, dy, dz)));
+  const V wx = Mul(dx, inverse_length), wy = Mul(dy, inverse_length), wz = Mul(dz, inverse_length);
+  // The face normal turned towards the viewer, and the shading normal to its side.
+  const V gx = of([hit](int i) { return hit[i]->geometric_normal.x; });
+  const V gy = of([hit](int i) { return hit[i]->geometric_normal.y; });
+  const V gz = of([hit](int i) { return hit[i]->geometric_normal.z; });
+  const V front = GreaterOrEqual(dot(gx, gy, gz, wx, wy, wz), zero);
+  const V fx = Select(front, gx, Xor(gx, sign)), fy = Select(front, gy, Xor(gy, sign)),
+          fz = Select(front, gz, Xor(gz, sign));
+  V nx = of([hit](int i) { return hit[i]->shading_normal.x; });
+  V ny = of([hit](int i) { return hit[i]->shading_normal.y; });
+  V nz = of([hit](int i) { return hit[i]->shading_normal.z; });
+  const V flip = Less(dot(nx, ny, nz, fx, fy, fz), zero);
+  nx = Select(flip, Xor(nx, sign), nx), ny = Select(flip, Xor(ny, sign), ny);
+  nz = Select(flip, Xor(nz, sign), nz);
+  // OffsetRayOrigin(hit, face, face)
+  const V scale = of([hit](int i) { return hit[i]->scale; });
+  const V distance = Add(Mul(Splat<V>(kRayOffsetPerScale), scale), Splat<V>(1e-30f));
+  const V ox = Mul(fx, distance), oy = Mul(fy, distance), oz = Mul(fz, distance);
+  const V outward = GreaterOrEqual(dot(fx, fy, fz, fx, fy, fz), zero);
+  const V px = of([hit](int i) { return hit[i]->point.x; });
+  const V py = of([hit](int i) { return hit[i]->point.y; });
+  const V pz = of([hit](int i) { return hit[i]->point.z; });
+
+  const auto store = [first](Vec3Lanes& out, V x, V y, V z) {
+    Store(out.x + first, x), Store(out.y + first, y), Store(out.z + first, z);
+  };
+  store(sp.point, px, py, pz);
+  store(sp.normal, nx, ny, nz);
+  store(sp.origin, Select(outward, Add(px, ox), Sub(px, ox)),
+        Select(outward, Add(py, oy), Sub(py, oy)), Select(outward, Add(pz, oz), Sub(pz, oz)));
+  store(sp.wo, wx, wy, wz);
+  store(face_normal, fx, fy, fz);
+  Store(sp.time + first, of([ray](int i) { return ray[i]->time; }));
+}
+#endif
+}  // namespace
+
+bool Integrator::BeginSurfaces(const Ray* rays, const SurfaceHit* const* hits, int count,
+                               Rgb* colours, ShadingPacket& sp, Vec3Lanes& face_normal,
+                               bool* surface) const {
+  constexpr int kLanes = ShadingPacket::kLanes;
+  const Ray* ray_of[kLanes];
+  const SurfaceHit* hit_of[kLanes];
+  bool any_surface = false;
+  for (int i = 0; i < kLanes; ++i) {
+    surface[i] = false, ray_of[i] = &kIdleRay, hit_of[i] = &kIdleHit;
+    sp.material[i] = nullptr;
+    if (i >= count) continue;
+    const SurfaceHit* hit = hits[i];
+    if (!hit || hit->light >= 0) {  // BeginSurface's final radiance
+      colours[i] = hit ? SeenLight(rays[i], *hit) : scene_.description().background;
+      continue;
+    }
+    surface[i] = any_surface = true;
+    ray_of[i] = &rays[i], hit_of[i] = hit;
+    const Material& m = scene_.material(hit->material);
+    sp.material[i] = &m;
+    colours[i] = PathsOf(m).emitted;
+  }
+  if (!any_surface) return false;
+#if defined(__AVX__)
+  SurfaceLanes<__m256>(ray_of, hit_of, 0, sp, face_normal);
+#elif defined(__SSE2__)
+  SurfaceLanes<__m128>(ray_of, hit_of, 0, sp, face_normal);
+  SurfaceLanes<__m128>(ray_of, hit_of, 4, sp, face_normal);
+#else
+  for (int i = 0; i < kLanes; ++i) {
+    ShadingPoint point;
+    Vec3 face;
+    Rgb unused;
+    BeginSurface(*ray_of[i], hit_of[i], &unused, &point, &face);
+    sp.point.x[i] = point.point.x, sp.point.y[i] = point.point.y, sp.point.z[i] = point.point.z;
+    sp.normal.x[i] = point.normal.x, sp.normal.y[i] = point.normal.y;
+    sp.normal.z[i] = point.normal.z;
+    sp.origin.x[i] = point.origin.x, sp.origin.y[i] = point.origin.y;
+    sp.origin.z[i] = point.origin.z;
+    sp.wo.x[i] = point.wo.x, sp.wo.y[i] = point.wo.y, sp.wo.z[i] = point.wo.z;
+    sp.time[i] = point.time;
+    face_normal.x[i] = face.x, face_normal.y[i] = face.y, face_normal.z[i] = face.z;
+  }
+#endif
   return true;
 }
 
@@ -168,15 +282,10 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
                              const PathState& state) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   assert(count <= kLanes);
-  ShadingPoint sp[kLanes];
-  Vec3 face_normal[kLanes];
+  ShadingPacket sp;
+  Vec3Lanes face_normal;
   bool surface[kLanes];
-  bool any_surface = false;
-  for (int i = 0; i < count; ++i) {
-    surface[i] = BeginSurface(rays[i], hits[i], &colours[i], &sp[i], &face_normal[i]);
-    any_surface |= surface[i];
-  }
-  if (any_surface) {
+  if (BeginSurfaces(rays, hits, count, colours, sp, face_normal, surface)) {
     Rgb direct[kLanes];
     direct_.EstimatePacket(sp, surface, count, paths, counts, direct);
     // Mirror bounces and glossy continuations go on as packets of their own (up to a
@@ -188,7 +297,9 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
     for (int i = 0; i < count; ++i) {
       if (!surface[i]) continue;
       colours[i] += direct[i];
-      const Material& m = *sp[i].material;
+      const Material& m = *sp.material[i];
+      const MaterialPaths& goes = PathsOf(m);
+      if (!goes.transmits && !goes.reflects) continue;  // AddIndirect would add nothing
       if (gather_glossy && GlossyContinues(m, state)) {
         continuing[continuing_count++] = i;
         continue;
@@ -244,8 +355,8 @@ bool Integrator::MirrorReflects(const Material& m, const PathState& state) const
   return Reflects(m, state) && !ReflectsGlossy(m);
 }
 
-void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp,
-                                    const Vec3* face_normal, const int* lanes, int count,
+void Integrator::TraceMirrorBounces(const Ray* rays, const ShadingPacket& sp,
+                                    const Vec3Lanes& face_normal, const int* lanes, int count,
                                     const RandomStream* paths, PixelCounts* const* counts,
                                     const PathState& state, Rgb* colours) const {
   constexpr int kLanes = Accelerator::kPacketSize;
@@ -268,17 +379,19 @@ bool Integrator::GlossyContinues(const Material& m, const PathState& state) cons
   return state.glossy_branched && Reflects(m, state) && ReflectsGlossy(m);
 }
 
-void Integrator::TraceGlossyContinuations(const Ray* rays, const ShadingPoint* sp,
-                                          const Vec3* face_normal, const int* lanes, int count,
-                                          const RandomStream* paths, PixelCounts* const* counts,
-                                          const PathState& state, Rgb* colours) const {
+template <class Points, class FaceNormals>
+void Integrator::TraceGlossyContinuations(const Ray* rays, const Points& sp,
+                                          const FaceNormals& face_normal, const int* lanes,
+                                          int count, const RandomStream* paths,
+                                          PixelCounts* const* counts, const PathState& state,
+                                          Rgb* colours) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   // Lane by lane as Glossy's continuation: lobe sample 0, path stream kGlossyPath.
   Vec3 axes[kLanes], directions[kLanes];
   float exponents[kLanes] = {};
   Vec2 u[kLanes];
   for (int j = 0; j < count; ++j) {
-    const ShadingPoint& point = sp[lanes[j]];
+    const ShadingPoint point = sp[lanes[j]];
     axes[j] = MirrorDirection(point);
     exponents[j] = GlossyExponent(point.material->roughness);
     u[j] = paths[lanes[j]].Child(streams::kGlossy).Uniform2D(0);

@@ -76,6 +76,13 @@ class Integrator {
   // met a light; true with emission + ambient and the shading point for a surface.
   bool BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance, ShadingPoint* sp,
                     Vec3* face_normal) const;
+  // BeginSurface for a packet's lanes [0, count): surface[i] says which are surfaces; their
+  // shading points and face normals are worked out together, as vectors. Returns whether any
+  // lane is a surface.
+  bool BeginSurfaces(const Ray* rays, const SurfaceHit* const* hits, int count, Rgb* colours,
+                     ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const;
+  // The radiance of the area light `hit` is: from its front only.
+  Rgb SeenLight(const Ray& ray, const SurfaceHit& hit) const;
   // Adds reflection or refraction leaving the surface, once direct light is done.
   void AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                    const Vec3& face_normal, const PathState& state, const RandomStream& random,
@@ -94,7 +101,7 @@ class Integrator {
   // of their own; each lane's colour gains kr times what its ray sees. Reflection's lone ray
   // goes through the packet query too, so a pixel gets the same bits whether or not its
   // neighbours' rays shared its packets.
-  void TraceMirrorBounces(const Ray* rays, const ShadingPoint* sp, const Vec3* face_normal,
+  void TraceMirrorBounces(const Ray* rays, const ShadingPacket& sp, const Vec3Lanes& face_normal,
                           const int* lanes, int count, const RandomStream* paths,
                           PixelCounts* const* counts, const PathState& state, Rgb* colours) const;
   Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
@@ -104,8 +111,10 @@ class Integrator {
   // point (and the surface is glossy, opaque and within max_depth).
   bool GlossyContinues(const Material& m, const PathState& state) const;
   // The continuations of a packet's lanes lanes[0, count) (GlossyContinues), traced as a
-  // packet of their own; each lane's colour gains kr times what its ray sees.
-  void TraceGlossyContinuations(const Ray* rays, const ShadingPoint* sp, const Vec3* face_normal,
+  // packet of their own; each lane's colour gains kr times what its ray sees. The points and
+  // face normals are a packet's (ShadingPacket, Vec3Lanes) or arrays (ShadingPoint, Vec3).
+  template <class Points, class FaceNormals>
+  void TraceGlossyContinuations(const Ray* rays, const Points& sp, const FaceNormals& face_normal,
                                 const int* lanes, int count, const RandomStream* paths,
                                 PixelCounts* const* counts, const PathState& state,
                                 Rgb* colours) const;
@@ -122,6 +131,7 @@ class Integrator {
     bool transmits = false;  // dielectric: Dielectric
     bool reflects = false;   // opaque with a mirror (or glossy) reflection: Reflection
     bool glossy = false;     // ReflectsGlossy: rough, with glossy reflection on
+    Rgb emitted;             // emission + diffuse * ambient: what BeginSurface starts from
   };
   const MaterialPaths& PathsOf(const Material& m) const {
     return material_paths_[&m - scene_.description().materials.data()];

@@ -34,6 +34,7 @@ inline __m128 GreaterOrEqual(__m128 a, __m128 b) { return _mm_cmpge_ps(a, b); }
 inline __m128 RsqrtEstimate(__m128 a) { return _mm_rsqrt_ps(a); }
 inline __m128 RcpEstimate(__m128 a) { return _mm_rcp_ps(a); }
 inline int Mask(__m128 a) { return _mm_movemask_ps(a); }
+inline void Store(float* out, __m128 a) { _mm_storeu_ps(out, a); }
 template <class V>
 V Splat(float v);
 template <>
@@ -99,6 +100,7 @@ inline __m256 GreaterOrEqual(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, _C
 inline __m256 RsqrtEstimate(__m256 a) { return _mm256_rsqrt_ps(a); }
 inline __m256 RcpEstimate(__m256 a) { return _mm256_rcp_ps(a); }
 inline int Mask(__m256 a) { return _mm256_movemask_ps(a); }
+inline void Store(float* out, __m256 a) { _mm256_storeu_ps(out, a); }
 template <>
 inline __m256 Splat<__m256>(float v) {
   return _mm256_set1_ps(v);
