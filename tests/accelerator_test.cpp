@@ -97,15 +97,24 @@ TEST(Accelerator, PacketAgreesWithSingleRays) {
   Ray rays[Accelerator::kPacketSize];
   for (int i = 0; i < Accelerator::kPacketSize; ++i)
     rays[i] = MakeRay({0, 0, 0}, Normalize(Vec3(-0.35f + 0.1f * i, 0.05f, -1)));
-  SurfaceHit packet_hits[Accelerator::kPacketSize];
-  bool found[Accelerator::kPacketSize];
+  HitPacket packet;
   for (int count : {8, 5}) {
-    accelerator.IntersectPacket(rays, count, packet_hits, found);
-    for (int i = 0; i < count; ++i) {
+    accelerator.IntersectPacket(rays, count, &packet);
+    for (int i = 0; i < Accelerator::kPacketSize; ++i) {
+      if (i >= count) {  // no ray: no hit
+        EXPECT_FALSE(packet.found[i]) << i;
+        continue;
+      }
       SurfaceHit single;
-      ASSERT_EQ(found[i], accelerator.Intersect(rays[i], &single)) << i;
-      if (found[i]) {
-        EXPECT_EQ(packet_hits[i].t, single.t) << i;
+      ASSERT_EQ(packet.found[i], accelerator.Intersect(rays[i], &single)) << i;
+      EXPECT_EQ(packet.direction[i], rays[i].direction) << i;
+      EXPECT_EQ(packet.time[i], rays[i].time) << i;
+      if (packet.found[i]) {
+        const SurfaceHit hit = packet[i];
+        EXPECT_EQ(hit.t, single.t) << i;
+        EXPECT_EQ(hit.material, single.material) << i;
+        EXPECT_EQ(hit.light, single.light) << i;
+        EXPECT_EQ(hit.scale, single.scale) << i;
       }
     }
   }

@@ -75,29 +75,30 @@ TEST_P(PacketShading, EqualsShadingEachRayAlone) {
   for (int packet = 0; packet < 120; ++packet) {
     const int count = 1 + packet % kLanes;
     Ray rays[kLanes];
-    SurfaceHit hits[kLanes];
-    bool found[kLanes];
+    HitPacket hits;
     for (int i = 0; i < count; ++i) {
       const Vec2 u = random.Uniform2D(static_cast<uint64_t>(packet * kLanes + i));
       // Film positions a little beyond the image too: rays that miss everything.
       const CameraSample sample{{(1.2f * u.x - 0.1f) * 64, (1.2f * u.y - 0.1f) * 48}};
       scene.camera().GenerateRay(sample, rays[i]);
     }
-    scene.accelerator().IntersectPacket(rays, count, hits, found);
+    scene.accelerator().IntersectPacket(rays, count, &hits);
+    SurfaceHit lane_hits[kLanes];
     const SurfaceHit* hit_of[kLanes];
     RandomStream paths[kLanes];
     PixelCounts lane_counts[kLanes], shared_counts, scalar_sum;
     PixelCounts* lane_pointers[kLanes];
     PixelCounts* shared_pointers[kLanes];
     for (int i = 0; i < count; ++i) {
-      hit_of[i] = found[i] ? &hits[i] : nullptr;
+      lane_hits[i] = hits[i];
+      hit_of[i] = hits.found[i] ? &lane_hits[i] : nullptr;
       paths[i] = random.Child(static_cast<uint64_t>(1000 + packet * kLanes + i));
       lane_pointers[i] = &lane_counts[i];
       shared_pointers[i] = &shared_counts;
     }
     Rgb packet_colours[kLanes], shared_colours[kLanes];
-    integrator.ShadePacket(rays, hit_of, count, paths, lane_pointers, packet_colours);
-    integrator.ShadePacket(rays, hit_of, count, paths, shared_pointers, shared_colours);
+    integrator.ShadePacket(rays, hits, count, paths, lane_pointers, packet_colours);
+    integrator.ShadePacket(rays, hits, count, paths, shared_pointers, shared_colours);
     for (int i = 0; i < count; ++i) {
       PixelCounts scalar_counts;
       const Rgb scalar = integrator.Shade(rays[i], hit_of[i], {}, paths[i], scalar_counts);
@@ -107,7 +108,7 @@ TEST_P(PacketShading, EqualsShadingEachRayAlone) {
       ExpectSameCounts(lane_counts[i], scalar_counts, where);
       scalar_sum += scalar_counts;
       ++lanes_checked;
-      surface_lanes += found[i] && hits[i].light < 0;
+      surface_lanes += hits.found[i] && hits.light[i] < 0;
     }
     ExpectSameCounts(shared_counts, scalar_sum, "shared, packet " + std::to_string(packet));
   }

@@ -215,10 +215,8 @@ struct Accelerator::Impl {
   }
 
   // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs.
-  void FillHit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
-               const Vec3& embree_ng, SurfaceHit* hit) const {
-    // Worked out in locals and stored once: writing through `hit` and reading back what was
-    // just written stalled on store forwarding.
+  SurfaceHit FillHit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
+                     const Vec3& embree_ng) const {
     const GeometryRecord& record = records[geom_id];
     Vec3 point = ray.origin + ray.direction * t;
     Vec3 geometric_normal, shading_normal;
@@ -265,7 +263,7 @@ struct Accelerator::Impl {
     if (record.moving)
       scale = std::max(scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
     scale = std::max(scale, MaxAbsComponent(point));
-    StoreHit({t, point, geometric_normal, shading_normal, material, light, scale}, hit);
+    return {t, point, geometric_normal, shading_normal, material, light, scale};
   }
 
   // The hit in three stores where built for AVX (its first eight floats, the next four, the
@@ -330,8 +328,10 @@ bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
     t_ray_log->closest.push_back(ray);
   const RTCRayHit rayhit = TraceClosest(impl_->rtc_scene, ray);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  impl_->FillHit(ray, rayhit.ray.tfar, rayhit.hit.geomID, rayhit.hit.primID, rayhit.hit.u,
-                 rayhit.hit.v, Vec3(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z), hit);
+  Impl::StoreHit(
+      impl_->FillHit(ray, rayhit.ray.tfar, rayhit.hit.geomID, rayhit.hit.primID, rayhit.hit.u,
+                     rayhit.hit.v, Vec3(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z)),
+      hit);
   return true;
 }
 
@@ -438,7 +438,7 @@ void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool
   TraceOccluded8(impl_->rtc_scene, valid, &packet, occluded);
 }
 
-void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const {
+void Accelerator::IntersectPacket(const Ray* rays, int count, HitPacket* hits) const {
   if (t_ray_log) [[unlikely]]
     t_ray_log->packets.emplace_back(rays, rays + count);
   RTCIntersectContext context;
@@ -448,13 +448,21 @@ void Accelerator::IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, 
   alignas(32) RTCRayHit8 packet;
   FillPacket(rays, count, valid, &packet);
   rtcIntersect8(valid, impl_->rtc_scene, &context, &packet);
-  for (int i = 0; i < count; ++i) {
-    found[i] = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-    if (!found[i]) continue;
-    impl_->FillHit(rays[i], packet.ray.tfar[i], packet.hit.geomID[i], packet.hit.primID[i],
-                   packet.hit.u[i], packet.hit.v[i],
-                   Vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]), &hits[i]);
+  // Every lane is written, the ones without a hit with a stand-in: shading reads whole vectors.
+  static constexpr SurfaceHit kNoHit{0, {0, 0, 0}, {0, 0, 1}, {0, 0, 1}, 0, -1, 1};
+  for (int i = 0; i < kPacketSize; ++i) {
+    const bool found = i < count && packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    hits->found[i] = found;
+    hits->Set(
+        i, found ? impl_->FillHit(rays[i], packet.ray.tfar[i], packet.hit.geomID[i],
+                                  packet.hit.primID[i], packet.hit.u[i], packet.hit.v[i],
+                                  Vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]))
+                 : kNoHit);
   }
+  simd::CopyEightLanes(packet.ray.dir_x, hits->direction.x);
+  simd::CopyEightLanes(packet.ray.dir_y, hits->direction.y);
+  simd::CopyEightLanes(packet.ray.dir_z, hits->direction.z);
+  simd::CopyEightLanes(packet.ray.time, hits->time);
 }
 
 int Accelerator::IntersectPacketRaw(const Ray* rays, int count) const {

@@ -26,8 +26,9 @@ class Accelerator {
   bool Intersect(const Ray& ray, SurfaceHit* hit) const;
   // Whether anything blocks the ray within (tmin, tmax).
   bool Occluded(const Ray& ray) const;
-  // Closest hits of `count` <= kPacketSize coherent rays; found[i] says whether ray i hit.
-  void IntersectPacket(const Ray* rays, int count, SurfaceHit* hits, bool* found) const;
+  // Closest hits of `count` <= kPacketSize coherent rays; hits->found[i] says whether ray i
+  // hit.
+  void IntersectPacket(const Ray* rays, int count, HitPacket* hits) const;
   // Occlusion of the packet's rays i with active[i] at once (Embree's 8-wide packets):
   // occluded[i] is what Occluded(packet.ray(i)) says; false for inactive lanes.
   void OccludedPacket(const RayPacket& packet, const bool* active, bool* occluded) const;

@@ -46,14 +46,6 @@ struct ShadingPoint {
   float time;  // shutter fraction of the ray that found the point
 };
 
-// Eight 3-vectors as coordinate arrays, each read and written as a whole vector.
-struct Vec3Lanes {
-  static constexpr int kLanes = Accelerator::kPacketSize;
-  alignas(32) float x[kLanes], y[kLanes], z[kLanes];
-
-  Vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
-};
-
 // The shading points of a packet's lanes as coordinate arrays: Integrator::ShadePacket makes
 // them all at once, and the hard-shadow packet reads them as vectors. Lanes that are not
 // surfaces (or past the packet's count) hold finite stand-ins. Trivial, as RayPacket.

@@ -158,52 +158,38 @@ bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radian
 }
 
 namespace {
-// What the lanes of a packet that are not surfaces compute with: finite stand-ins.
-const Ray kIdleRay{{0, 0, 0}, {0, 0, 1}};
-const SurfaceHit kIdleHit{0, {0, 0, 0}, {0, 0, 1}, {0, 0, 1}, 0, -1, 1};
-
 #if defined(__SSE2__)
-// BeginSurface's arithmetic for lanes [first, first + width of V) of a packet (ray[i] and
-// hit[i]: lane i's, or stand-ins), with the same operations in the same order: the same bits.
+// BeginSurface's arithmetic for lanes [first, first + width of V) of a packet, with the same
+// operations in the same order: the same bits.
 template <class V>
-void SurfaceLanes(const Ray* const* ray, const SurfaceHit* const* hit, int first, ShadingPacket& sp,
-                  Vec3Lanes& face_normal) {
+void SurfaceLanes(const HitPacket& hits, int first, ShadingPacket& sp, Vec3Lanes& face_normal) {
   using namespace simd;
-  constexpr int kWidth = sizeof(V) / sizeof(float);
-  int lane[kWidth];
-  for (int k = 0; k < kWidth; ++k) lane[k] = first + k;
-  const auto of = [&lane](const auto& value_of) { return LanesOf<V>(lane, value_of); };
+  const auto load = [first](const float* lanes) { return Load<V>(lanes + first); };
   const auto dot = [](V ax, V ay, V az, V bx, V by, V bz) {
     return Add(Add(Mul(ax, bx), Mul(ay, by)), Mul(az, bz));
   };
   const V sign = Splat<V>(-0.0f), zero = Splat<V>(0.0f);
   // wo = Normalize(-direction)
-  const V dx = Xor(of([ray](int i) { return ray[i]->direction.x; }), sign);
-  const V dy = Xor(of([ray](int i) { return ray[i]->direction.y; }), sign);
-  const V dz = Xor(of([ray](int i) { return ray[i]->direction.z; }), sign);
+  const V dx = Xor(load(hits.direction.x), sign), dy = Xor(load(hits.direction.y), sign),
+          dz = Xor(load(hits.direction.z), sign);
   const V inverse_length = Div(Splat<V>(1.0f), Sqrt(dot(dx, dy, dz, dx, dy, dz)));
   const V wx = Mul(dx, inverse_length), wy = Mul(dy, inverse_length), wz = Mul(dz, inverse_length);
   // The face normal turned towards the viewer, and the shading normal to its side.
-  const V gx = of([hit](int i) { return hit[i]->geometric_normal.x; });
-  const V gy = of([hit](int i) { return hit[i]->geometric_normal.y; });
-  const V gz = of([hit](int i) { return hit[i]->geometric_normal.z; });
+  const V gx = load(hits.geometric_normal.x), gy = load(hits.geometric_normal.y),
+          gz = load(hits.geometric_normal.z);
   const V front = GreaterOrEqual(dot(gx, gy, gz, wx, wy, wz), zero);
   const V fx = Select(front, gx, Xor(gx, sign)), fy = Select(front, gy, Xor(gy, sign)),
           fz = Select(front, gz, Xor(gz, sign));
-  V nx = of([hit](int i) { return hit[i]->shading_normal.x; });
-  V ny = of([hit](int i) { return hit[i]->shading_normal.y; });
-  V nz = of([hit](int i) { return hit[i]->shading_normal.z; });
+  V nx = load(hits.shading_normal.x), ny = load(hits.shading_normal.y),
+    nz = load(hits.shading_normal.z);
   const V flip = Less(dot(nx, ny, nz, fx, fy, fz), zero);
   nx = Select(flip, Xor(nx, sign), nx), ny = Select(flip, Xor(ny, sign), ny);
   nz = Select(flip, Xor(nz, sign), nz);
   // OffsetRayOrigin(hit, face, face)
-  const V scale = of([hit](int i) { return hit[i]->scale; });
-  const V distance = Add(Mul(Splat<V>(kRayOffsetPerScale), scale), Splat<V>(1e-30f));
+  const V distance = Add(Mul(Splat<V>(kRayOffsetPerScale), load(hits.scale)), Splat<V>(1e-30f));
   const V ox = Mul(fx, distance), oy = Mul(fy, distance), oz = Mul(fz, distance);
   const V outward = GreaterOrEqual(dot(fx, fy, fz, fx, fy, fz), zero);
-  const V px = of([hit](int i) { return hit[i]->point.x; });
-  const V py = of([hit](int i) { return hit[i]->point.y; });
-  const V pz = of([hit](int i) { return hit[i]->point.z; });
+  const V px = load(hits.point.x), py = load(hits.point.y), pz = load(hits.point.z);
 
   const auto store = [first](Vec3Lanes& out, V x, V y, V z) {
     Store(out.x + first, x), Store(out.y + first, y), Store(out.z + first, z);
@@ -214,45 +200,46 @@ void SurfaceLanes(const Ray* const* ray, const SurfaceHit* const* hit, int first
         Select(outward, Add(py, oy), Sub(py, oy)), Select(outward, Add(pz, oz), Sub(pz, oz)));
   store(sp.wo, wx, wy, wz);
   store(face_normal, fx, fy, fz);
-  Store(sp.time + first, of([ray](int i) { return ray[i]->time; }));
+  Store(sp.time + first, load(hits.time));
 }
 #endif
 }  // namespace
 
-bool Integrator::BeginSurfaces(const Ray* rays, const SurfaceHit* const* hits, int count,
-                               Rgb* colours, ShadingPacket& sp, Vec3Lanes& face_normal,
-                               bool* surface) const {
+bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
+                               ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const {
   constexpr int kLanes = ShadingPacket::kLanes;
-  const Ray* ray_of[kLanes];
-  const SurfaceHit* hit_of[kLanes];
   bool any_surface = false;
   for (int i = 0; i < kLanes; ++i) {
-    surface[i] = false, ray_of[i] = &kIdleRay, hit_of[i] = &kIdleHit;
-    sp.material[i] = nullptr;
+    surface[i] = false, sp.material[i] = nullptr;
     if (i >= count) continue;
-    const SurfaceHit* hit = hits[i];
-    if (!hit || hit->light >= 0) {  // BeginSurface's final radiance
-      colours[i] = hit ? SeenLight(rays[i], *hit) : scene_.description().background;
+    if (!hits.found[i]) {
+      colours[i] = scene_.description().background;
+      continue;
+    }
+    if (hits.light[i] >= 0) {
+      colours[i] = SeenLight(rays[i], hits[i]);
       continue;
     }
     surface[i] = any_surface = true;
-    ray_of[i] = &rays[i], hit_of[i] = hit;
-    const Material& m = scene_.material(hit->material);
+    const Material& m = scene_.material(hits.material[i]);
     sp.material[i] = &m;
     colours[i] = PathsOf(m).emitted;
   }
   if (!any_surface) return false;
 #if defined(__AVX__)
-  SurfaceLanes<__m256>(ray_of, hit_of, 0, sp, face_normal);
+  SurfaceLanes<__m256>(hits, 0, sp, face_normal);
 #elif defined(__SSE2__)
-  SurfaceLanes<__m128>(ray_of, hit_of, 0, sp, face_normal);
-  SurfaceLanes<__m128>(ray_of, hit_of, 4, sp, face_normal);
+  SurfaceLanes<__m128>(hits, 0, sp, face_normal);
+  SurfaceLanes<__m128>(hits, 4, sp, face_normal);
 #else
   for (int i = 0; i < kLanes; ++i) {
+    Ray ray;
+    ray.direction = hits.direction[i], ray.time = hits.time[i];
+    const SurfaceHit hit = hits[i];
     ShadingPoint point;
     Vec3 face;
     Rgb unused;
-    BeginSurface(*ray_of[i], hit_of[i], &unused, &point, &face);
+    BeginSurface(ray, &hit, &unused, &point, &face);
     sp.point.x[i] = point.point.x, sp.point.y[i] = point.point.y, sp.point.z[i] = point.point.z;
     sp.normal.x[i] = point.normal.x, sp.normal.y[i] = point.normal.y;
     sp.normal.z[i] = point.normal.z;
@@ -277,7 +264,7 @@ Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathSt
   return radiance;
 }
 
-void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
+void Integrator::ShadePacket(const Ray* rays, const HitPacket& hits, int count,
                              const RandomStream* paths, PixelCounts* const* counts, Rgb* colours,
                              const PathState& state) const {
   constexpr int kLanes = Accelerator::kPacketSize;
@@ -308,8 +295,7 @@ void Integrator::ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int
         mirrored[mirrored_count++] = i;
         continue;
       }
-      AddIndirect(rays[i], *hits[i], sp[i], face_normal[i], state, paths[i], *counts[i],
-                  colours[i]);
+      AddIndirect(rays[i], hits[i], sp[i], face_normal[i], state, paths[i], *counts[i], colours[i]);
     }
     if (continuing_count > 0)
       TraceGlossyContinuations(rays, sp, face_normal, continuing, continuing_count, paths, counts,
@@ -336,13 +322,9 @@ void Integrator::TracePacket(const Ray* rays, int count, const RandomStream* pat
 void Integrator::TraceAsPacket(const Ray* rays, int count, const RandomStream* paths,
                                PixelCounts* const* counts, Rgb* colours,
                                const PathState& state) const {
-  constexpr int kLanes = Accelerator::kPacketSize;
-  SurfaceHit hits[kLanes];
-  bool found[kLanes];
-  scene_.accelerator().IntersectPacket(rays, count, hits, found);
-  const SurfaceHit* hit_of[kLanes] = {};  // (GCC cannot see that count lanes are set)
-  for (int i = 0; i < count; ++i) hit_of[i] = found[i] ? &hits[i] : nullptr;
-  ShadePacket(rays, hit_of, count, paths, counts, colours, state);
+  HitPacket hits;
+  scene_.accelerator().IntersectPacket(rays, count, &hits);
+  ShadePacket(rays, hits, count, paths, counts, colours, state);
 }
 
 bool Integrator::Reflects(const Material& m, const PathState& state) const {
@@ -433,12 +415,12 @@ Rgb Integrator::Reflection(const Ray& ray, const ShadingPoint& sp, const Vec3& f
   // TraceMirrorBounces, through the packet query so the ray gets the bits it gets there.
   Ray reflected;
   MirrorRay(sp, face_normal, ray.time, counts, &reflected);
-  SurfaceHit hit;
-  bool found;
-  scene_.accelerator().IntersectPacket(&reflected, 1, &hit, &found);
+  HitPacket hits;
+  scene_.accelerator().IntersectPacket(&reflected, 1, &hits);
+  const SurfaceHit hit = hits[0];
   const PathState next{state.depth + 1, state.glossy_branched};
-  return m.reflective *
-         Shade(reflected, found ? &hit : nullptr, next, Branch(random, streams::kBounce), counts);
+  return m.reflective * Shade(reflected, hits.found[0] ? &hit : nullptr, next,
+                              Branch(random, streams::kBounce), counts);
 }
 
 Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

@@ -44,9 +44,8 @@ class Integrator {
   // together (DirectLighting::EstimatePacket).
   // `state` is where on their paths the rays are (the same for all lanes; camera rays by
   // default).
-  void ShadePacket(const Ray* rays, const SurfaceHit* const* hits, int count,
-                   const RandomStream* paths, PixelCounts* const* counts, Rgb* colours,
-                   const PathState& state = {}) const;
+  void ShadePacket(const Ray* rays, const HitPacket& hits, int count, const RandomStream* paths,
+                   PixelCounts* const* counts, Rgb* colours, const PathState& state = {}) const;
 
   // Traces `count` <= Accelerator::kPacketSize rays as one packet and shades them
   // (ShadePacket); a lone ray as a single-ray query, as Li.
@@ -79,7 +78,7 @@ class Integrator {
   // BeginSurface for a packet's lanes [0, count): surface[i] says which are surfaces; their
   // shading points and face normals are worked out together, as vectors. Returns whether any
   // lane is a surface.
-  bool BeginSurfaces(const Ray* rays, const SurfaceHit* const* hits, int count, Rgb* colours,
+  bool BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
                      ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const;
   // The radiance of the area light `hit` is: from its front only.
   Rgb SeenLight(const Ray& ray, const SurfaceHit& hit) const;

@@ -53,9 +53,7 @@ Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
 void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids, int count,
                            const PixelStreams& pixel, PixelCounts& counts, Rgb* colours) const {
   Ray rays[kPacket];
-  SurfaceHit hits[kPacket];
-  bool found[kPacket];
-  const SurfaceHit* hit_of[kPacket];
+  HitPacket hits;
   RandomStream paths[kPacket];
   PixelCounts* const lane_counts[kPacket] = {&counts, &counts, &counts, &counts,
                                              &counts, &counts, &counts, &counts};
@@ -63,16 +61,15 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
   for (int j0 = 0; j0 < count; j0 += kPacket) {
     const int n = std::min(kPacket, count - j0);
     scene_.camera().GenerateRays(samples + j0, n, rays);
-    scene_.accelerator().IntersectPacket(rays, n, hits, found);
-    for (int i = 0; i < n; ++i) {
-      hit_of[i] = found[i] ? &hits[i] : nullptr;
-      paths[i] = integrator_.Branch(pixel.pixel, path_ids[j0 + i]);
-    }
+    scene_.accelerator().IntersectPacket(rays, n, &hits);
+    for (int i = 0; i < n; ++i) paths[i] = integrator_.Branch(pixel.pixel, path_ids[j0 + i]);
     if (n == 1) {  // a lone ray (SQM): the scalar path has no lanes to fill
-      colours[j0] = integrator_.Shade(rays[0], hit_of[0], {}, paths[0], counts);
+      const SurfaceHit hit = hits[0];
+      colours[j0] =
+          integrator_.Shade(rays[0], hits.found[0] ? &hit : nullptr, {}, paths[0], counts);
       continue;
     }
-    integrator_.ShadePacket(rays, hit_of, n, paths, lane_counts, colours + j0);
+    integrator_.ShadePacket(rays, hits, n, paths, lane_counts, colours + j0);
   }
 }
 

@@ -32,6 +32,14 @@ struct RayPacket {
   }
 };
 
+// Eight 3-vectors as coordinate arrays, each read and written as a whole vector.
+struct Vec3Lanes {
+  static constexpr int kLanes = RayPacket::kSize;
+  alignas(32) float x[kLanes], y[kLanes], z[kLanes];
+
+  Vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
+};
+
 // Where a ray met a surface.
 struct SurfaceHit {
   float t = 0;
@@ -44,6 +52,33 @@ struct SurfaceHit {
   // coordinates, the sphere's radius, the triangle's extent): float rounding errors are
   // relative to it, so OffsetRayOrigin pushes leaving rays off by a small multiple of it.
   float scale = 0;
+};
+
+// The closest hits of a packet of rays as lane arrays (Accelerator::IntersectPacket), with
+// the rays' directions and times beside them: shading reads them all as vectors. Lanes with no
+// hit, and lanes past the packet's rays, hold finite stand-ins. Trivial, as RayPacket.
+struct HitPacket {
+  static constexpr int kLanes = RayPacket::kSize;
+  alignas(32) float t[kLanes];
+  Vec3Lanes point, geometric_normal, shading_normal;  // as in SurfaceHit
+  alignas(32) float scale[kLanes];
+  alignas(32) int material[kLanes], light[kLanes];
+  Vec3Lanes direction;  // the rays'
+  alignas(32) float time[kLanes];
+  bool found[kLanes];  // whether ray i hit anything
+
+  void Set(int i, const SurfaceHit& h) {
+    t[i] = h.t, scale[i] = h.scale, material[i] = h.material, light[i] = h.light;
+    point.x[i] = h.point.x, point.y[i] = h.point.y, point.z[i] = h.point.z;
+    geometric_normal.x[i] = h.geometric_normal.x, geometric_normal.y[i] = h.geometric_normal.y;
+    geometric_normal.z[i] = h.geometric_normal.z;
+    shading_normal.x[i] = h.shading_normal.x, shading_normal.y[i] = h.shading_normal.y;
+    shading_normal.z[i] = h.shading_normal.z;
+  }
+  SurfaceHit operator[](int i) const {
+    return {t[i],     point[i], geometric_normal[i], shading_normal[i], material[i],
+            light[i], scale[i]};
+  }
 };
 
 // Rays leaving a surface start this many times the hit's scale off it (about 16 float

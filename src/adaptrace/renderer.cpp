@@ -85,10 +85,9 @@ class TileRenderer {
   // their initialisation showed in profiles).
   struct PacketBuffers {
     std::array<Ray, kPacket> rays;
-    std::array<SurfaceHit, kPacket> hits;
+    HitPacket hits;
     std::array<RandomStream, kPacket> paths;
     std::array<PixelCounts, kPacket> counts;
-    bool found[kPacket];
   };
 
   // One camera ray per pixel: packets run along the row, across pixels.
@@ -107,16 +106,14 @@ class TileRenderer {
                                     b.rays[i]);
         b.paths[i] = estimator_.integrator().Branch(pixel.pixel, streams::kPath);
       }
-      scene_.accelerator().IntersectPacket(b.rays.data(), count, b.hits.data(), b.found);
-      const SurfaceHit* hits[kPacket];
+      scene_.accelerator().IntersectPacket(b.rays.data(), count, &b.hits);
       PixelCounts* counts[kPacket];
       for (int i = 0; i < count; ++i) {
-        hits[i] = b.found[i] ? &b.hits[i] : nullptr;
         b.counts[i] = one_ray_pixel_;
         counts[i] = &b.counts[i];
       }
       Rgb colours[kPacket];
-      estimator_.integrator().ShadePacket(b.rays.data(), hits, count, b.paths.data(), counts,
+      estimator_.integrator().ShadePacket(b.rays.data(), b.hits, count, b.paths.data(), counts,
                                           colours);
       // The packet's counts summed in 32 bits (a few rays per pixel), then into the totals.
       PixelCountsSum packet_counts;

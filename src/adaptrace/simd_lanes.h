@@ -142,6 +142,19 @@ inline __m256i RoundToInt(__m256 a) { return _mm256_cvtps_epi32(a); }
 inline __m256i TruncateToInt(__m256 a) { return _mm256_cvttps_epi32(a); }
 #endif
 
+template <class V>
+V Load(const float* lanes);
+template <>
+inline __m128 Load<__m128>(const float* lanes) {
+  return _mm_loadu_ps(lanes);
+}
+#if defined(__AVX__)
+template <>
+inline __m256 Load<__m256>(const float* lanes) {
+  return _mm256_loadu_ps(lanes);
+}
+#endif
+
 // (Templates over V come after every overload: a vector type brings no namespace for
 // argument-dependent lookup to find later ones.)
 // v[index[k]] in lane k.
