@@ -214,9 +214,12 @@ struct Accelerator::Impl {
     Attach(geometry, std::move(record));
   }
 
-  // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs.
-  SurfaceHit FillHit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
-                     const Vec3& embree_ng) const {
+  // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs. Always
+  // inlined: in IntersectPacket's loop the hit then goes from registers into the lane arrays,
+  // and the lanes' decoding overlaps (called, it made glossy renders 7-9% slower).
+  [[gnu::always_inline]] SurfaceHit FillHit(const Ray& ray, float t, unsigned geom_id,
+                                            unsigned prim_id, float u, float v,
+                                            const Vec3& embree_ng) const {
     const GeometryRecord& record = records[geom_id];
     Vec3 point = ray.origin + ray.direction * t;
     Vec3 geometric_normal, shading_normal;
