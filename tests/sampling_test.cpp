@@ -9,6 +9,7 @@
 #include <adaptrace/sampling.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -227,6 +228,57 @@ TEST(PhongLobe, LanesWithLobesOfTheirOwnHaveTheBitsOfEachLobeAlone) {
       const Vec3 one = SamplePhongLobe(axes[k], exponents[k], u[k]);
       EXPECT_EQ(one, batch[k]) << "lane " << k << " of " << count;
     }
+  }
+}
+
+// The glossy packets' order: a permutation, by grid cell in Morton order (index order within
+// a cell), whose packets of eight cover a third or less of the unit square's area that eight
+// samples taken as drawn cover (bounding boxes, fixed seed).
+TEST(SortLobeSamples, PermutesIntoCompactPacketsOfEight) {
+  const RandomStream random(0x10be);
+  for (int count : {1, 4, 7, 100, kMaxSortedLobeSamples}) {
+    std::vector<Vec2> u(count);
+    for (int k = 0; k < count; ++k)
+      u[k] = random.Uniform2D(static_cast<uint64_t>(count * 1000 + k));
+    std::vector<int> order(count);
+    SortLobeSamples(u.data(), count, order.data());
+    std::vector<int> seen(count, 0);
+    for (int k : order) {
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, count);
+      ++seen[k];
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), count) << count;
+    const auto morton = [&](int k) {
+      unsigned code = 0;
+      const unsigned x = std::min(7u, static_cast<unsigned>(u[k].x * 8));
+      const unsigned y = std::min(7u, static_cast<unsigned>(u[k].y * 8));
+      for (int b = 0; b < 3; ++b) code |= (x >> b & 1) << (2 * b) | (y >> b & 1) << (2 * b + 1);
+      return code;
+    };
+    for (int j = 1; j < count; ++j) {
+      const int a = order[j - 1], b = order[j];
+      ASSERT_TRUE(morton(a) < morton(b) || (morton(a) == morton(b) && a < b)) << count << " " << j;
+    }
+    if (count < 64) continue;
+    // Mean bounding-box area of each packet of eight, sorted and as drawn.
+    const auto mean_area = [&](const auto& index_of) {
+      double total = 0;
+      int packets = 0;
+      for (int p = 0; p + 8 <= count; p += 8, ++packets) {
+        float x0 = 1, x1 = 0, y0 = 1, y1 = 0;
+        for (int j = p; j < p + 8; ++j) {
+          const Vec2 v = u[index_of(j)];
+          x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y),
+          y1 = std::max(y1, v.y);
+        }
+        total += double(x1 - x0) * (y1 - y0);
+      }
+      return total / packets;
+    };
+    const double sorted = mean_area([&](int j) { return order[j]; });
+    const double drawn = mean_area([](int j) { return j; });
+    EXPECT_LT(sorted, drawn / 3) << count << ": " << sorted << " vs " << drawn;
   }
 }
 

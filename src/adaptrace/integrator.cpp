@@ -439,27 +439,35 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   const float exponent = GlossyExponent(m.roughness);
   const RandomStream lobe = random.Child(streams::kGlossy);
   // Glossy ray k goes along lobe sample k and continues on path stream kGlossyPath + k.
-  // Rays [begin, end) into colours[0, end - begin): a point's lobe samples leave one origin
-  // in nearby directions, so they are traced and shaded as packets.
+  // Rays [begin, end) (at most kMaxSortedLobeSamples) into colours[0, end - begin): a point's lobe
+  // samples leave one origin, so they are traced and shaded as packets, each of samples that
+  // lie close together in the lobe (SortLobeSamples).
   const auto trace = [&](int begin, int end, Rgb* colours) {
     constexpr int kLanes = Accelerator::kPacketSize;
+    const int n = end - begin;
+    assert(n <= kMaxSortedLobeSamples);
+    Vec2 u[kMaxSortedLobeSamples];
+    Vec3 directions[kMaxSortedLobeSamples];
+    int order[kMaxSortedLobeSamples];
+    for (int k = 0; k < n; ++k) u[k] = lobe.Uniform2D(static_cast<uint64_t>(begin + k));
+    SamplePhongLobes(mirror, exponent, u, n, directions);
+    SortLobeSamples(u, n, order);
     PixelCounts* shared[kLanes];
     std::fill(shared, shared + kLanes, &counts);
-    for (int k0 = begin; k0 < end; k0 += kLanes) {
-      const int n = std::min(kLanes, end - k0);
-      Vec2 u[kLanes];
-      for (int j = 0; j < n; ++j) u[j] = lobe.Uniform2D(k0 + j);
-      Vec3 directions[kLanes];
-      SamplePhongLobes(mirror, exponent, u, n, directions);
+    for (int p = 0; p < n; p += kLanes) {
+      const int m = std::min(kLanes, n - p);
       Ray rays[kLanes];
       RandomStream paths[kLanes];
-      for (int j = 0; j < n; ++j) {
-        GlossyRay(sp, face_normal, directions[j], ray.time, &rays[j]);
-        paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(k0 + j));
+      for (int j = 0; j < m; ++j) {
+        const int k = order[p + j];
+        GlossyRay(sp, face_normal, directions[k], ray.time, &rays[j]);
+        paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(begin + k));
       }
-      counts.rays.reflection += static_cast<uint32_t>(n);
-      TracePacket(rays, n, paths, shared, colours + (k0 - begin), {state.depth + 1, true});
+      Rgb seen[kLanes];
+      TracePacket(rays, m, paths, shared, seen, {state.depth + 1, true});
+      for (int j = 0; j < m; ++j) colours[order[p + j]] = seen[j];
     }
+    counts.rays.reflection += static_cast<uint32_t>(n);
   };
 
   const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
@@ -467,9 +475,9 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   Rgb sum(0.0f);
   int drawn = 0;
   const auto draw = [&](int begin, int end) {
-    for (int k0 = begin; k0 < end; k0 += Accelerator::kPacketSize) {
-      const int k1 = std::min(end, k0 + Accelerator::kPacketSize);
-      Rgb colours[Accelerator::kPacketSize];
+    for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
+      const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
+      Rgb colours[kMaxSortedLobeSamples];
       trace(k0, k1, colours);
       for (int k = k0; k < k1; ++k) sum += colours[k - k0];
     }

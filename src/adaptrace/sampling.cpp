@@ -214,4 +214,19 @@ void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, i
   }
 }
 
+void SortLobeSamples(const Vec2* u, int count, int* order) {
+  constexpr int kCells = 64;
+  const auto cell = [](Vec2 v) {
+    const unsigned x = std::min(7u, static_cast<unsigned>(v.x * 8)),
+                   y = std::min(7u, static_cast<unsigned>(v.y * 8));
+    const auto spread = [](unsigned b) { return (b & 1) | (b & 2) << 1 | (b & 4) << 2; };
+    return spread(x) | spread(y) << 1;
+  };
+  int start[kCells + 1] = {};
+  unsigned cells[kMaxSortedLobeSamples];
+  for (int k = 0; k < count; ++k) ++start[(cells[k] = cell(u[k])) + 1];
+  for (int c = 0; c < kCells; ++c) start[c + 1] += start[c];
+  for (int k = 0; k < count; ++k) order[start[cells[k]]++] = k;
+}
+
 }  // namespace adaptrace

@@ -36,4 +36,13 @@ void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count
 void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, int count,
                       Vec3* directions);
 
+// The most lobe samples SortLobeSamples orders at once.
+inline constexpr int kMaxSortedLobeSamples = 256;
+// order[0, count), count <= kMaxSortedLobeSamples: the indices of the lobe samples u[0, count)
+// by the cell of an 8 x 8 grid over the unit square they fall in, the cells in Morton order
+// (a counting sort; within a cell in index order). The cells hold about equally many samples,
+// and the samples of a cell or of neighbouring cells map to nearby directions: a packet of
+// consecutive rays in this order traverses less of the scene than one of random directions.
+void SortLobeSamples(const Vec2* u, int count, int* order);
+
 }  // namespace adaptrace
