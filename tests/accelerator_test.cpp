@@ -1,6 +1,9 @@
 #include <adaptrace/accelerator.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "test_scenes.h"
 
 namespace adaptrace {
@@ -116,6 +119,36 @@ TEST(Accelerator, PacketAgreesWithSingleRays) {
         EXPECT_EQ(hit.light, single.light) << i;
         EXPECT_EQ(hit.scale, single.scale) << i;
       }
+    }
+  }
+}
+
+// Shading loads a packet's lanes as whole vectors, so IntersectPacket writes every lane: the
+// lanes that missed and those past the rays get finite stand-ins, with unit normals, no light
+// and a positive scale.
+TEST(Accelerator, PacketLanesWithoutAHitHoldFiniteStandIns) {
+  SceneDescription scene = testing::EmptyScene();
+  scene.spheres.push_back({{0, 0, -5}, 1.0f, 0});
+  const Accelerator accelerator(scene);
+  Ray rays[Accelerator::kPacketSize];
+  for (int i = 0; i < Accelerator::kPacketSize; ++i)  // even lanes hit, odd ones look away
+    rays[i] = MakeRay({0, 0, 0}, i % 2 == 0 ? Vec3(0, 0, -1) : Vec3(0, 0, 1));
+  HitPacket packet;
+  // Garbage first, so a lane left unwritten shows.
+  std::fill_n(reinterpret_cast<unsigned char*>(&packet), sizeof packet, 0xff);
+  accelerator.IntersectPacket(rays, 5, &packet);
+  for (int i = 0; i < Accelerator::kPacketSize; ++i) {
+    EXPECT_EQ(packet.found[i], i < 5 && i % 2 == 0) << i;
+    const SurfaceHit hit = packet[i];
+    for (float v : {hit.t, hit.point.x, hit.point.y, hit.point.z, hit.scale, packet.time[i],
+                    packet.direction.x[i], packet.direction.y[i], packet.direction.z[i]})
+      EXPECT_TRUE(std::isfinite(v)) << i;
+    EXPECT_FLOAT_EQ(Length(hit.geometric_normal), 1.0f) << i;
+    EXPECT_FLOAT_EQ(Length(hit.shading_normal), 1.0f) << i;
+    EXPECT_GT(hit.scale, 0) << i;
+    if (!packet.found[i]) {
+      EXPECT_EQ(hit.light, -1) << i;
+      EXPECT_EQ(hit.material, 0) << i;
     }
   }
 }
