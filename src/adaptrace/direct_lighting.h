@@ -48,7 +48,8 @@ struct ShadingPoint {
 
 // The shading points of a packet's lanes as coordinate arrays: Integrator::ShadePacket makes
 // them all at once, and the hard-shadow packet reads them as vectors. Lanes that are not
-// surfaces (or past the packet's count) hold finite stand-ins. Trivial, as RayPacket.
+// surfaces (or past the packet's count) hold finite stand-ins and no material. Trivial, as
+// RayPacket.
 struct ShadingPacket {
   static constexpr int kLanes = Accelerator::kPacketSize;
   Vec3Lanes point, normal, origin, wo;  // as in ShadingPoint

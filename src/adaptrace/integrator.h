@@ -38,10 +38,11 @@ class Integrator {
   Rgb Shade(const Ray& ray, const SurfaceHit* hit, const PathState& state,
             const RandomStream& random, PixelCounts& counts) const;
 
-  // Shade() for up to Accelerator::kPacketSize rays at once: colours[i]
-  // for ray i, its path stream paths[i], its counts *counts[i] (lanes may share one). The
-  // same bits and counts as Shade lane by lane; direct light is estimated for the packet
-  // together (DirectLighting::EstimatePacket).
+  // Shade() for up to Accelerator::kPacketSize rays at once, their hits as IntersectPacket
+  // gave them: colours[i] for ray i, its path stream paths[i], its counts *counts[i] (lanes
+  // may share one). The same bits and counts as Shade lane by lane (with hits[i] where
+  // hits.found[i]); direct light is estimated for the packet together
+  // (DirectLighting::EstimatePacket).
   // `state` is where on their paths the rays are (the same for all lanes; camera rays by
   // default).
   void ShadePacket(const Ray* rays, const HitPacket& hits, int count, const RandomStream* paths,
