@@ -236,14 +236,10 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
     Vec3 face;
     Rgb unused;
     BeginSurface(ray, &hit, &unused, &point, &face);
-    sp.point.x[i] = point.point.x, sp.point.y[i] = point.point.y, sp.point.z[i] = point.point.z;
-    sp.normal.x[i] = point.normal.x, sp.normal.y[i] = point.normal.y;
-    sp.normal.z[i] = point.normal.z;
-    sp.origin.x[i] = point.origin.x, sp.origin.y[i] = point.origin.y;
-    sp.origin.z[i] = point.origin.z;
-    sp.wo.x[i] = point.wo.x, sp.wo.y[i] = point.wo.y, sp.wo.z[i] = point.wo.z;
+    sp.point.Set(i, point.point), sp.normal.Set(i, point.normal);
+    sp.origin.Set(i, point.origin), sp.wo.Set(i, point.wo);
     sp.time[i] = point.time;
-    face_normal.x[i] = face.x, face_normal.y[i] = face.y, face_normal.z[i] = face.z;
+    face_normal.Set(i, face);
   }
 #endif
   return true;

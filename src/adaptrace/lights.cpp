@@ -2,7 +2,6 @@
 #include <adaptrace/simd_lanes.h>
 
 #include <array>
-#include <cstring>
 
 namespace adaptrace {
 
@@ -181,7 +180,7 @@ void QuadLightIrradianceLanes(const QuadLightCorners& light, int i0, int count, 
   const int done = QuadFormFactorSums(light, x, y, z, normal_x, normal_y, normal_z, &sums) &
                    Mask(Greater(front, Splat<V>(0.0f)));
   alignas(32) float sum_lanes[kWidth];
-  std::memcpy(sum_lanes, &sums, sizeof(V));
+  Store(sum_lanes, sums);
   for (int k = 0; k < kWidth && i0 + k < count; ++k) {
     const int i = i0 + k;
     irradiance[i] = done & (1 << k) ? light.radiance * (0.5f * std::abs(sum_lanes[k]))

@@ -38,6 +38,7 @@ struct Vec3Lanes {
   alignas(32) float x[kLanes], y[kLanes], z[kLanes];
 
   Vec3 operator[](int i) const { return {x[i], y[i], z[i]}; }
+  void Set(int i, const Vec3& v) { x[i] = v.x, y[i] = v.y, z[i] = v.z; }
 };
 
 // Where a ray met a surface.
@@ -69,11 +70,8 @@ struct HitPacket {
 
   void Set(int i, const SurfaceHit& h) {
     t[i] = h.t, scale[i] = h.scale, material[i] = h.material, light[i] = h.light;
-    point.x[i] = h.point.x, point.y[i] = h.point.y, point.z[i] = h.point.z;
-    geometric_normal.x[i] = h.geometric_normal.x, geometric_normal.y[i] = h.geometric_normal.y;
-    geometric_normal.z[i] = h.geometric_normal.z;
-    shading_normal.x[i] = h.shading_normal.x, shading_normal.y[i] = h.shading_normal.y;
-    shading_normal.z[i] = h.shading_normal.z;
+    point.Set(i, h.point), geometric_normal.Set(i, h.geometric_normal);
+    shading_normal.Set(i, h.shading_normal);
   }
   SurfaceHit operator[](int i) const {
     return {t[i],     point[i], geometric_normal[i], shading_normal[i], material[i],

@@ -2,8 +2,8 @@
 #include <adaptrace/simd_lanes.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
-#include <cstring>
 
 namespace adaptrace {
 
@@ -154,7 +154,7 @@ void SampleLobeLanes(const FrameOf& frame_of, const InversePowerOf& inverse_powe
     const V t = lanes_of([&](int i) { return frame_of(i).t[c]; });
     const V n = lanes_of([&](int i) { return frame_of(i).n[c]; });
     const V w = Add(Add(Mul(s, lx), Mul(t, ly)), Mul(n, cos_alpha));
-    std::memcpy(world[c], &w, sizeof(V));
+    Store(world[c], w);
   }
   for (int k = 0; k < kWidth && i0 + k < count; ++k)
     directions[i0 + k] = {world[0][k], world[1][k], world[2][k]};
@@ -215,6 +215,7 @@ void SamplePhongLobes(const Vec3* axes, const float* exponents, const Vec2* u, i
 }
 
 void SortLobeSamples(const Vec2* u, int count, int* order) {
+  assert(count <= kMaxSortedLobeSamples);
   constexpr int kCells = 64;
   const auto cell = [](Vec2 v) {
     const unsigned x = std::min(7u, static_cast<unsigned>(v.x * 8)),
