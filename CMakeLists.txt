@@ -8,6 +8,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Rebuilds of unchanged sources (a fresh clone, another build folder) come from ccache's cache.
+find_program(ADAPTRACE_CCACHE ccache)
+if(ADAPTRACE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ADAPTRACE_CCACHE})
+endif()
 
 option(ADAPTRACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 # ThreadSanitizer for the threaded tests (tools/test.sh --tsan); cannot be combined with ASan.
@@ -88,7 +93,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # The renderer library: everything the CLI, the tests and the benchmarks share.
-file(GLOB ADAPTRACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/adaptrace/*.cpp)
+file(GLOB_RECURSE ADAPTRACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/adaptrace/*.cpp)
 add_library(adaptrace_core STATIC ${ADAPTRACE_SOURCES})
 target_include_directories(adaptrace_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(adaptrace_core

@@ -2,12 +2,12 @@
 //                   [--reference-rays R] [--cache DIR | --no-cache] [--width W] [--height H]
 //                   [--threads N] [--seed S] [-q]
 
-#include <adaptrace/compare_report.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/film.h>
-#include <adaptrace/memory_budget.h>
-#include <adaptrace/progress.h>
-#include <adaptrace/scene_source.h>
+#include <adaptrace/render/film.h>
+#include <adaptrace/report/compare_report.h>
+#include <adaptrace/scene/scene_source.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 
 #include <filesystem>

@@ -1,8 +1,8 @@
 // adaptrace diff IMAGE REFERENCE [--json]
 
-#include <adaptrace/errors.h>
-#include <adaptrace/image_io.h>
-#include <adaptrace/metrics.h>
+#include <adaptrace/report/metrics.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <fmt/format.h>
 
 #include <cmath>

@@ -3,14 +3,14 @@
 //
 // Every paper figure's comparison into DIR/<fig>/ and a gallery DIR/index.html linking them.
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/compare_report.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/film.h>
-#include <adaptrace/memory_budget.h>
-#include <adaptrace/paper_figures.h>
-#include <adaptrace/progress.h>
-#include <adaptrace/scene_source.h>
+#include <adaptrace/render/film.h>
+#include <adaptrace/report/compare_report.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/paper_figures.h>
+#include <adaptrace/scene/scene_source.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

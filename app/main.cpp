@@ -1,6 +1,6 @@
 // adaptrace: adaptive distributed ray tracing. See `adaptrace --help`.
 
-#include <adaptrace/errors.h>
+#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 
 #include "commands.h"

@@ -1,15 +1,15 @@
 // adaptrace render [SCENE] [-o out.png] [--exr out.exr] [--width W] [--height H]
 //                  [--threads N] [--seed S] [--stats F]
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/film.h>
-#include <adaptrace/heatmaps.h>
-#include <adaptrace/image_io.h>
-#include <adaptrace/memory_budget.h>
-#include <adaptrace/renderer.h>
-#include <adaptrace/scene_source.h>
-#include <adaptrace/stats.h>
+#include <adaptrace/render/film.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/report/heatmaps.h>
+#include <adaptrace/report/stats.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/scene_source.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
+#include <adaptrace/util/memory_budget.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 

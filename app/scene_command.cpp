@@ -1,8 +1,8 @@
 // adaptrace scene list | adaptrace scene export NAME [-o FILE]
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/scene_file.h>
-#include <adaptrace/stats.h>
+#include <adaptrace/report/stats.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/scene_file.h>
 #include <fmt/format.h>
 
 #include <memory>

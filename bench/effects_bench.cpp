@@ -40,10 +40,10 @@
 // Threads default to 1 so the numbers are per core. Only the render is timed in `render`;
 // recording, replays and the reference are outside it.
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/method_comparison.h>
-#include <adaptrace/renderer.h>
-#include <adaptrace/scene.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/render/scene.h>
+#include <adaptrace/report/method_comparison.h>
+#include <adaptrace/scene/builtin_scenes.h>
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -5,9 +5,9 @@
 //   build/adaptrace_quality_bench [--figures fig3,fig5,fig7,fig8] [--width 320 --height 240]
 //                                 [--reference-rays 4096] [--threads 0] [--cache DIR]
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/method_comparison.h>
-#include <adaptrace/scene.h>
+#include <adaptrace/render/scene.h>
+#include <adaptrace/report/method_comparison.h>
+#include <adaptrace/scene/builtin_scenes.h>
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>

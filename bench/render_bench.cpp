@@ -17,9 +17,9 @@
 // CameraRays{Single,Packet}/<scene>: camera rays alone, one at a time vs 8-wide packets.
 // The ratio Renderer / RawEmbree is the share of Embree throughput the renderer keeps.
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/integrator.h>
-#include <adaptrace/renderer.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/scene/builtin_scenes.h>
 #include <benchmark/benchmark.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

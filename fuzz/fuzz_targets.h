@@ -9,9 +9,9 @@
 // functions below let InputError stop at their boundary and report a broken guarantee by
 // throwing FuzzFinding, so the caller need only treat "any other exception" as a finding.
 
-#include <adaptrace/errors.h>
-#include <adaptrace/mesh_loader.h>
-#include <adaptrace/scene_file.h>
+#include <adaptrace/scene/mesh_loader.h>
+#include <adaptrace/scene/scene_file.h>
+#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 #include <stdlib.h>  // mkdtemp
 

@@ -1,4 +1,4 @@
-#include <adaptrace/accelerator.h>
+#include <adaptrace/accel/accelerator.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -9,7 +9,7 @@
 // Curved (small, unit and huge spheres, triangle-mesh spheres), grazing light and view
 // near the terminator and the silhouette, and back faces (seen from inside, from behind).
 
-#include <adaptrace/renderer.h>
+#include <adaptrace/render/renderer.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

@@ -15,13 +15,13 @@
 // the scene makes the unwanted outcome improbable (< 1e-3 per pixel) or the test bounds a
 // fraction by kSigmas binomial standard errors.
 
-#include <adaptrace/adaptive.h>
-#include <adaptrace/camera.h>
-#include <adaptrace/direct_lighting.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/integrator.h>
-#include <adaptrace/lights.h>
-#include <adaptrace/renderer.h>
+#include <adaptrace/adaptive/adaptive.h>
+#include <adaptrace/render/camera.h>
+#include <adaptrace/render/direct_lighting.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/lights.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include <adaptrace/camera.h>
+#include <adaptrace/render/camera.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // The CLI end to end: it renders, writes what it says, and refuses bad input with a clear
 // message, a non-zero exit and no output file.
 
-#include <adaptrace/image_io.h>
+#include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

@@ -2,9 +2,9 @@
 // report's files, its JSON/CSV/HTML agree, the reference is cached and reused, bad names
 // fail cleanly with nothing written.
 
-#include <adaptrace/compare_report.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/image_io.h>
+#include <adaptrace/report/compare_report.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

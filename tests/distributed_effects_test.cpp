@@ -8,13 +8,13 @@
 // sample itself by the delta method. Seeds were not tuned: a correct implementation passes
 // for (almost) any seed.
 
-#include <adaptrace/camera.h>
-#include <adaptrace/dielectric.h>
-#include <adaptrace/direct_lighting.h>
-#include <adaptrace/integrator.h>
-#include <adaptrace/lights.h>
-#include <adaptrace/pixel_sampler.h>
-#include <adaptrace/renderer.h>
+#include <adaptrace/render/camera.h>
+#include <adaptrace/render/dielectric.h>
+#include <adaptrace/render/direct_lighting.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/lights.h>
+#include <adaptrace/render/pixel_sampler.h>
+#include <adaptrace/render/renderer.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

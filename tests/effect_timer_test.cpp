@@ -1,7 +1,7 @@
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/effect_timer.h>
-#include <adaptrace/renderer.h>
-#include <adaptrace/stats.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/report/stats.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/util/effect_timer.h>
 #include <gtest/gtest.h>
 
 #include <thread>

@@ -3,9 +3,9 @@
 // and overlay maps after the sRGB display transform, the combined map's palette and what
 // counts as "extra rays".
 
-#include <adaptrace/heatmaps.h>
-#include <adaptrace/image_io.h>
-#include <adaptrace/renderer.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/report/heatmaps.h>
+#include <adaptrace/util/image_io.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

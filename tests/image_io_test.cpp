@@ -1,5 +1,5 @@
-#include <adaptrace/errors.h>
-#include <adaptrace/image_io.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 

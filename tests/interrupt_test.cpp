@@ -1,7 +1,7 @@
 // Ctrl-C and SIGTERM during a real render: it stops quickly, writes the partial image (a
 // whole, valid file), exits non-zero; a second signal exits at once.
 
-#include <adaptrace/image_io.h>
+#include <adaptrace/util/image_io.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -1,11 +1,11 @@
 // Memory estimates and refusals (memory_budget.h), and the other resource limits: ray
 // counts per point, recursion depth, SQM depth; through the library and the real binary.
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/errors.h>
-#include <adaptrace/film.h>
-#include <adaptrace/memory_budget.h>
-#include <adaptrace/mesh_loader.h>
+#include <adaptrace/render/film.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/mesh_loader.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/memory_budget.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
 

@@ -1,5 +1,5 @@
-#include <adaptrace/errors.h>
-#include <adaptrace/mesh_loader.h>
+#include <adaptrace/scene/mesh_loader.h>
+#include <adaptrace/util/errors.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
-#include <adaptrace/errors.h>
-#include <adaptrace/image_io.h>
-#include <adaptrace/metrics.h>
+#include <adaptrace/report/metrics.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 

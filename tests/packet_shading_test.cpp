@@ -3,12 +3,12 @@
 // code gives, bit for bit and count for count: the renderer uses the packets for camera rays,
 // and the tests of everything else rest on the scalar code.
 
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/integrator.h>
-#include <adaptrace/lights.h>
-#include <adaptrace/random.h>
-#include <adaptrace/scene.h>
-#include <adaptrace/scene_file.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/lights.h>
+#include <adaptrace/render/scene.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/scene_file.h>
+#include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

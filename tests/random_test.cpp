@@ -1,4 +1,4 @@
-#include <adaptrace/random.h>
+#include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
 #include <array>

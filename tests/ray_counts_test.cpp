@@ -1,5 +1,5 @@
-#include <adaptrace/random.h>
-#include <adaptrace/ray_counts.h>
+#include <adaptrace/render/ray_counts.h>
+#include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
 namespace adaptrace {

@@ -1,8 +1,8 @@
-#include <adaptrace/builtin_scenes.h>
-#include <adaptrace/integrator.h>
-#include <adaptrace/pixel_estimator.h>
-#include <adaptrace/renderer.h>
-#include <adaptrace/sample_streams.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/pixel_estimator.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/render/sample_streams.h>
+#include <adaptrace/scene/builtin_scenes.h>
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -7,7 +7,7 @@
 // (called by .ci/run, and here if it is missing); the test skips only where it cannot be
 // installed.
 
-#include <adaptrace/image_io.h>
+#include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -4,9 +4,9 @@
 // and a tolerance of kSigmas standard errors of the estimator, computed from its known
 // variance, so a correct implementation passes for (almost) any seed.
 
-#include <adaptrace/dielectric.h>
-#include <adaptrace/random.h>
-#include <adaptrace/sampling.h>
+#include <adaptrace/render/dielectric.h>
+#include <adaptrace/render/sampling.h>
+#include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

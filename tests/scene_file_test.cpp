@@ -1,6 +1,6 @@
-#include <adaptrace/errors.h>
-#include <adaptrace/located_json.h>
-#include <adaptrace/scene_file.h>
+#include <adaptrace/scene/scene_file.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/located_json.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 

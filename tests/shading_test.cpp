@@ -1,9 +1,9 @@
 // Shading against closed forms: Lambert from a point light, and the exact irradiance of a
 // quad light against brute-force quadrature of the irradiance integral.
 
-#include <adaptrace/integrator.h>
-#include <adaptrace/lights.h>
-#include <adaptrace/random.h>
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/lights.h>
+#include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
 #include "test_scenes.h"

@@ -1,7 +1,7 @@
 #pragma once
 // Small scenes with known answers, shared by the tests.
 
-#include <adaptrace/scene_description.h>
+#include <adaptrace/scene/scene_description.h>
 
 namespace adaptrace::testing {
 

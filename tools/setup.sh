@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake ninja-build g++ pkg-config libembree-dev libtbb-dev libopenexr-dev libstb-dev
+packages=(cmake ninja-build g++ ccache pkg-config libembree-dev libtbb-dev libopenexr-dev libstb-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   libassimp-dev assimp-testmodels)
 

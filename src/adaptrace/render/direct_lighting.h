@@ -1,0 +1,150 @@
+#pragma once
+// Direct light at a shading point: point lights with one shadow ray each, quad lights
+// either as the paper's "perfect shadows" (one ray to the centre) or with N shadow rays to
+// random points of the light (soft shadows).
+//
+// Radiometry: the diffuse term always uses the light's exact unoccluded irradiance
+// (QuadLightIrradiance); shadow rays only estimate the visible fraction of it, weighted by
+// the irradiance integrand g = cos(theta) cos(theta_light) / r^2:
+//     diffuse  = kd / pi * E_exact * (sum_k V_k g_k) / (sum_k g_k)
+//     specular = A / N * sum_k f_s(w_k) L V_k g_k
+// so a point known to be fully lit gets the exact, noise-free diffuse contribution, and a
+// point in the umbra gets exactly zero. Both converge to the true integral as N grows.
+//
+// When every sample lands on the part of the light below the point's horizon (their
+// weights are all zero), one more ray goes to the centre of the part above it.
+//
+// Methods (the paper's names):
+//   hard     one ray to the centre ("perfect shadows"); where the centre is below the
+//            point's horizon, to the centre of the part of the light above it
+//   uniform  N rays to uniformly random points of the light
+//   FPM      rays to the 4 corners: all unblocked = fully lit (the N samples are taken
+//            without rays, so the result equals uniform's wherever uniform sees no
+//            occluder), all blocked = umbra (zero), otherwise the penumbra: the full N
+//   TPM      the corner test, then in the penumbra 4, 8, 16, ... rays until the light's
+//            contribution moves by < eps, or N
+//   SQM      one ray per light quadrant, recursing into quadrants whose contribution
+//            differs from the mean by > eps, to sqm_depth levels
+
+#include <adaptrace/accel/accelerator.h>
+#include <adaptrace/render/lights.h>
+#include <adaptrace/render/ray_counts.h>
+#include <adaptrace/render/scene.h>
+#include <adaptrace/scene/render_settings.h>
+
+#include <vector>
+
+namespace adaptrace {
+
+// What direct lighting needs to know about the point being shaded.
+struct ShadingPoint {
+  Vec3 point;
+  Vec3 normal;  // shading normal, turned towards the viewer
+  Vec3 origin;  // where rays leaving the point start (offset against acne)
+  Vec3 wo;      // towards the viewer
+  const Material* material;
+  float time;  // shutter fraction of the ray that found the point
+};
+
+// The shading points of a packet's lanes as coordinate arrays: Integrator::ShadePacket makes
+// them all at once, and the hard-shadow packet reads them as vectors. Lanes that are not
+// surfaces (or past the packet's count) hold finite stand-ins and no material. Trivial, as
+// RayPacket.
+struct ShadingPacket {
+  static constexpr int kLanes = Accelerator::kPacketSize;
+  Vec3Lanes point, normal, origin, wo;  // as in ShadingPoint
+  alignas(32) float time[kLanes];
+  const Material* material[kLanes];
+
+  ShadingPoint operator[](int i) const {
+    return {point[i], normal[i], origin[i], wo[i], material[i], time[i]};
+  }
+};
+
+// Sums over shadow samples of one quad light at one point; the estimate follows from them.
+struct LightSampleSums {
+  float visible_weight = 0;  // sum of V_k g_k
+  float total_weight = 0;    // sum of g_k
+  Rgb specular{0.0f};        // sum of f_s(w_k) L V_k g_k
+  float count = 0;           // samples (SQM averages quadrants, so it need not be whole)
+
+  LightSampleSums& operator+=(const LightSampleSums& o) {
+    visible_weight += o.visible_weight, total_weight += o.total_weight;
+    specular += o.specular, count += o.count;
+    return *this;
+  }
+  LightSampleSums operator*(float w) const {
+    return {visible_weight * w, total_weight * w, specular * w, count * w};
+  }
+};
+
+class DirectLighting {
+ public:
+  DirectLighting(const Scene& scene, const EffectSettings& shadows);
+
+  Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
+  // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
+  // active[i], bit for bit and count for count what Estimate gives lane by lane. With hard
+  // shadows the points go through the light's closed forms together (SSE lanes) and their
+  // shadow rays to Embree as one packet per light; with a few uniform samples per point
+  // the points' shadow rays fill packets together.
+  void EstimatePacket(const ShadingPacket& sp, const bool* active, int count,
+                      const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
+
+  // One shadow sample of quad light `light` at light parameters (s, t); traces a shadow ray
+  // unless `assume_visible`. Public for the tests and the adaptive methods.
+  LightSampleSums SampleQuadLight(int light, const ShadingPoint& sp, Vec2 st, bool assume_visible,
+                                  PixelCounts& counts) const;
+  // Radiance from the sums: the formulas above.
+  Rgb QuadLightRadiance(int light, const ShadingPoint& sp, const LightSampleSums& sums) const;
+
+ private:
+  // What a method found at a point for one light, before it becomes radiance.
+  struct LightEstimate {
+    LightSampleSums sums;
+    bool umbra = false;    // the corner test says no part of the light is visible
+    bool refined = false;  // the method's test asked for more rays
+  };
+
+  Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
+  // One quad light by the configured method, counted once for the shadows effect. Its
+  // samples come from the path's stream kShadow + light.
+  Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& path,
+                        PixelCounts& counts) const;
+  // Samples [begin, end) of the uniform pattern added to `sums`.
+  void AddUniformSamples(int light, const ShadingPoint& sp, const RandomStream& random, int begin,
+                         int end, bool assume_visible, LightSampleSums& sums,
+                         PixelCounts& counts) const;
+  LightEstimate PenumbraMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                               PixelCounts& counts) const;
+  LightEstimate QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                               PixelCounts& counts) const;
+  LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
+                                       bool assume_visible, PixelCounts& counts) const;
+  // Where the hard method's one ray aims: the light's centre, or, when the centre is below
+  // the point's horizon (where a ray to it could not change the estimate), the centre of the
+  // part of the light above it.
+  Vec3 HardShadowTarget(int light, const ShadingPoint& sp) const;
+  // When every sample (or the centre) fell on the part of the light below the horizon they
+  // say nothing about the part above it: one more ray, to that part's centre, replaces
+  // `sums`. Returns whether it shot that ray.
+  bool DecideAboveHorizon(int light, const ShadingPoint& sp, LightSampleSums& sums,
+                          PixelCounts& counts) const;
+  // The uniform method's EstimateQuadLight with fewer than 8 rays at the active points of a
+  // packet, added to direct: the points' shadow rays fill whole packets together.
+  void UniformShadowPacket(int light, const ShadingPacket& sp, const bool* active, int count,
+                           const RandomStream* paths, PixelCounts* const* counts,
+                           Rgb* direct) const;
+  // The hard method's EstimateQuadLight at the active points of a packet, added to direct.
+  void HardShadowPacket(int light, const ShadingPacket& sp, const bool* active, int count,
+                        const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
+
+  const Scene& scene_;
+  EffectSettings shadows_;
+  std::vector<QuadLightCorners> light_corners_;  // per quad light, computed once
+};
+
+// Shadow rays stop just short of the point they aim at, so they do not hit the light itself.
+inline constexpr float kShadowRayEnd = 1.0f - 1e-4f;
+
+}  // namespace adaptrace

@@ -1,0 +1,60 @@
+#include <adaptrace/render/film.h>
+#include <adaptrace/util/errors.h>
+#include <fmt/format.h>
+
+namespace adaptrace {
+
+void CheckImageSize(int width, int height, const std::string& what) {
+  if (width <= 0 || height <= 0)
+    throw InputError(
+        fmt::format("{}: image size must be positive, got {}x{}", what, width, height));
+  if (width > kMaxImageSide || height > kMaxImageSide || int64_t{width} * height > kMaxImagePixels)
+    throw InputError(
+        fmt::format("{}: image size {}x{} is too large (at most {} per side and {} pixels)", what,
+                    width, height, kMaxImageSide, kMaxImagePixels));
+  // Whether the buffers fit in memory is memory_budget.h's question (CheckMemory).
+}
+
+Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)
+    : width_(width),
+      height_(height),
+      size_(static_cast<size_t>(width) * height),
+      colour_(size_),
+      rays_(size_) {
+  for (int i = 0; i < kEffectCount; ++i)
+    if (tracked[i]) effects_[i].resize(size_);
+}
+
+RayCounts Film::TotalRays() const {
+  RayCounts total;
+  for (size_t i = 0; i < size_; ++i) total += rays_[i];
+  return total;
+}
+
+Image Film::ToImage() const {
+  Image image(width_, height_);
+  image.pixels.assign(colour_.data.get(), colour_.data.get() + size_);
+  const auto add_layer = [&](std::string name, auto value_of) {
+    ImageLayer layer{std::move(name), std::vector<float>(size_)};
+    for (size_t i = 0; i < size_; ++i) layer.values[i] = static_cast<float>(value_of(i));
+    image.layers.push_back(std::move(layer));
+  };
+  add_layer("rays.camera", [&](size_t i) { return rays_[i].camera; });
+  add_layer("rays.shadow", [&](size_t i) { return rays_[i].shadow; });
+  add_layer("rays.reflection", [&](size_t i) { return rays_[i].reflection; });
+  add_layer("rays.refraction", [&](size_t i) { return rays_[i].refraction; });
+  add_layer("rays.total", [&](size_t i) { return rays_[i].total(); });
+  for (Effect e : kAllEffects) {
+    const auto& counts = effects_[static_cast<int>(e)];
+    if (counts.empty()) continue;
+    add_layer(fmt::format("effect.{}.rays", EffectName(e)),
+              [&](size_t i) { return counts[i].rays; });
+    add_layer(fmt::format("effect.{}.points", EffectName(e)),
+              [&](size_t i) { return counts[i].points; });
+    add_layer(fmt::format("effect.{}.refined", EffectName(e)),
+              [&](size_t i) { return counts[i].refined; });
+  }
+  return image;
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,75 @@
+#pragma once
+// The film: the colour of every pixel and, next to it, what each pixel cost: rays by kind
+// and, for the effects asked for, per-effect counts (the heatmaps' data).
+
+#include <adaptrace/render/ray_counts.h>
+#include <adaptrace/util/image.h>
+
+#include <array>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace adaptrace {
+
+// Largest image side and pixel count we accept, whatever the memory.
+constexpr int kMaxImageSide = 32768;
+constexpr int64_t kMaxImagePixels = int64_t{1} << 28;
+
+// Refuses (InputError) a size of 0 or an absurd size, before anything is allocated. `what`
+// names the source of the size. Whether a render's buffers fit in this machine's memory is
+// checked by CheckMemory (memory_budget.h).
+void CheckImageSize(int width, int height, const std::string& what);
+
+class Film {
+ public:
+  // `tracked` says for which effects per-pixel counts are kept.
+  Film(int width, int height, std::array<bool, kEffectCount> tracked = {});
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Inline: it runs once per pixel.
+  void Set(int x, int y, const Rgb& colour, const PixelCounts& counts) {
+    const size_t i = Index(x, y);
+    colour_[i] = colour;
+    rays_[i] = counts.rays;
+    for (int e = 0; e < kEffectCount; ++e)
+      if (!effects_[e].empty()) effects_[e][i] = counts.effects[e];
+  }
+
+  const Rgb& colour(int x, int y) const { return colour_[Index(x, y)]; }
+  const BasicRayCounts<uint32_t>& rays(int x, int y) const { return rays_[Index(x, y)]; }
+  bool tracks(Effect e) const { return !effects_[static_cast<int>(e)].empty(); }
+  // Per-pixel counts of a tracked effect.
+  const BasicEffectCounts<uint32_t>& effect(Effect e, int x, int y) const {
+    return effects_[static_cast<int>(e)][Index(x, y)];
+  }
+
+  RayCounts TotalRays() const;
+  // Colour plus one layer per ray kind ("rays.camera", ...) and per tracked effect
+  // ("effect.aa.rays", ...).
+  Image ToImage() const;
+
+ private:
+  size_t Index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
+  // Left uninitialised (every pixel is Set exactly once by its tile), so the pages are
+  // first touched by the rendering threads in parallel rather than zeroed up front.
+  template <class T>
+  struct Uninitialised {
+    struct Free {
+      void operator()(T* p) const { ::operator delete[](p); }
+    };
+    std::unique_ptr<T[], Free> data;
+    explicit Uninitialised(size_t n) : data(static_cast<T*>(::operator new[](n * sizeof(T)))) {}
+    T& operator[](size_t i) { return data[i]; }
+    const T& operator[](size_t i) const { return data[i]; }
+  };
+  int width_, height_;
+  size_t size_;
+  Uninitialised<Rgb> colour_;
+  Uninitialised<BasicRayCounts<uint32_t>> rays_;
+  std::array<std::vector<BasicEffectCounts<uint32_t>>, kEffectCount> effects_;
+};
+
+}  // namespace adaptrace

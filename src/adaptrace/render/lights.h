@@ -1,0 +1,50 @@
+#pragma once
+// Closed forms for lights: what a shading point receives when nothing blocks the light.
+// Shadow rays then only estimate visibility, which the penumbra methods rely on.
+
+#include <adaptrace/scene/scene_description.h>
+
+#include <array>
+
+namespace adaptrace {
+
+// A quad light's corners (in winding order: corner, + edge_u, + edge_u + edge_v, + edge_v),
+// normal and area, worked out once per light rather than once per shading point: the
+// closed forms below and the light samples run for every point and light.
+struct QuadLightCorners {
+  explicit QuadLightCorners(const QuadLight& light);
+  Vec3 corner(int i) const { return {x[i], y[i], z[i]}; }
+
+  alignas(16) std::array<float, 4> x, y, z;  // one coordinate per array, for SSE
+  Vec3 normal;                               // edge_u x edge_v
+  Vec3 unit_normal;                          // the same, normalised
+  float area;
+  Rgb radiance;
+};
+
+// Irradiance at p (surface normal n) from an unoccluded quad light, exactly: Lambert's
+// formula for a polygon, after clipping the light to the hemisphere above p. Zero when p
+// sees only the light's back.
+Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
+Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
+// The same at `count` points given as coordinate arrays (p = (px, py, pz), n likewise),
+// four at a time across SSE lanes: bit for bit what QuadLightIrradiance gives each point.
+void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
+                               const float* py, const float* pz, const float* nx, const float* ny,
+                               const float* nz, Rgb* irradiance);
+
+// Whether any of the light can shine on p: p is in front of it and some corner is above
+// p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.
+bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
+bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
+
+// The centre (vertex average) of the part of the light above p's horizon: where a single
+// shadow ray should aim when the light's own centre is below it.
+Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n);
+
+// Point on the light for parameters (s, t) in [0,1]^2.
+inline Vec3 QuadLightPoint(const QuadLight& light, float s, float t) {
+  return light.corner + light.edge_u * s + light.edge_v * t;
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,60 @@
+#include <adaptrace/render/pixel_sampler.h>
+#include <adaptrace/render/sample_streams.h>
+#include <adaptrace/render/sampling.h>
+
+#include <algorithm>
+
+namespace adaptrace {
+
+namespace {
+// j mod n for the slot of an effect with n samples: usually j < n (the effect with the most
+// samples, or the first n), and then no integer division.
+int Slot(int j, int n) { return j < n ? j : j % n; }
+}  // namespace
+
+PixelSampler::PixelSampler(const RenderSettings& settings)
+    : settings_(settings),
+      samples_(std::max({Count(settings.aa), Count(settings.motion), Count(settings.dof)})) {}
+
+PixelStreams PixelSampler::Streams(const RandomStream& pixel) const {
+  PixelStreams out{pixel, RandomStream(), RandomStream(), RandomStream()};
+  if (settings_.aa.method != Method::kOff) out.film = pixel.Child(streams::kFilm);
+  if (settings_.motion.method == Method::kJittered) out.time = pixel.Child(streams::kTime);
+  if (settings_.dof.method == Method::kUniform) out.lens = pixel.Child(streams::kLens);
+  return out;
+}
+
+Vec2 PixelSampler::FilmOffset(int j, const PixelStreams& pixel) const {
+  const EffectSettings& aa = settings_.aa;
+  switch (aa.method) {
+    case Method::kUniform:
+      return pixel.film.Uniform2D(Slot(j, aa.rays));
+    case Method::kFum:
+    case Method::kTum:
+      return pixel.film.Uniform2D(j);
+    case Method::kStratified: {
+      const int slot = Slot(j, aa.rays);
+      return StratifiedSample(slot, aa.rays, pixel.film.Uniform2D(slot));
+    }
+    default:
+      return {0.5f, 0.5f};
+  }
+}
+
+CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pixel,
+                                    Vec2 offset) const {
+  CameraSample sample;
+  sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
+  const EffectSettings& motion = settings_.motion;
+  if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
+    sample.time = EvenTime(Slot(j, motion.rays), motion.rays);
+  } else if (motion.method == Method::kJittered) {
+    const int slot = Slot(j, motion.rays);
+    sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
+  }
+  if (settings_.dof.method == Method::kUniform)
+    sample.lens = pixel.lens.Uniform2D(Slot(j, settings_.dof.rays));
+  return sample;
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,190 @@
+#include <adaptrace/render/integrator.h>
+#include <adaptrace/render/pixel_estimator.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/render/sample_streams.h>
+#include <adaptrace/util/progress.h>
+#include <adaptrace/util/thread_sanitizer.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <array>
+#include <chrono>
+#include <mutex>
+
+namespace adaptrace {
+
+namespace {
+
+struct Tile {
+  int x0, y0, x1, y1;
+};
+
+std::vector<Tile> MakeTiles(int width, int height, int size) {
+  std::vector<Tile> tiles;
+  for (int y = 0; y < height; y += size)
+    for (int x = 0; x < width; x += size)
+      tiles.push_back({x, y, std::min(x + size, width), std::min(y + size, height)});
+  return tiles;
+}
+
+constexpr int kPacket = Accelerator::kPacketSize;
+
+class TileRenderer {
+ public:
+  TileRenderer(const Scene& scene, const RenderOptions& options)
+      : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {
+    estimator_.CountPixel(one_ray_pixel_, 1, false);
+    for (Effect e : kAllEffects) samples_randomly_ |= options.settings[e].method != Method::kOff;
+  }
+
+  // Renders one tile into the film; returns its counts. Stops early when cancelled,
+  // leaving the rest of the tile black.
+  RenderCounts Render(const Tile& tile, Film& film, size_t& pixels_done) const {
+    RenderCounts totals;
+    PacketBuffers buffers;
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      if (Cancelled()) {
+        FillBlack({tile.x0, y, tile.x1, tile.y1}, film);
+        return totals;
+      }
+      if (estimator_.OneRayPerPixel()) {
+        RenderRowOneRayPerPixel(tile.x0, tile.x1, y, buffers, film, totals);
+        pixels_done += tile.x1 - tile.x0;
+        continue;
+      }
+      for (int x = tile.x0; x < tile.x1; ++x) {
+        if (Cancelled()) {
+          FillBlack({x, y, tile.x1, y + 1}, film);
+          FillBlack({tile.x0, y + 1, tile.x1, tile.y1}, film);
+          return totals;
+        }
+        PixelCounts counts;
+        const Rgb colour = estimator_.Estimate(x, y, counts);
+        film.Set(x, y, colour, counts);
+        totals += counts;
+        ++pixels_done;
+      }
+    }
+    return totals;
+  }
+
+  static void FillBlack(const Tile& region, Film& film) {
+    for (int y = region.y0; y < region.y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) film.Set(x, y, Rgb(0.0f), PixelCounts{});
+  }
+
+ private:
+  bool Cancelled() const {
+    return options_.cancel && options_.cancel->load(std::memory_order_relaxed);
+  }
+
+ private:
+  // A packet's rays, hits and per-pixel state, made once per tile (not per row or pixel:
+  // their initialisation showed in profiles).
+  struct PacketBuffers {
+    std::array<Ray, kPacket> rays;
+    HitPacket hits;
+    std::array<RandomStream, kPacket> paths;
+    std::array<PixelCounts, kPacket> counts;
+  };
+
+  // One camera ray per pixel: packets run along the row, across pixels.
+  void RenderRowOneRayPerPixel(int x0, int x1, int y, PacketBuffers& b, Film& film,
+                               RenderCounts& totals) const {
+    for (int x_start = x0; x_start < x1; x_start += kPacket) {
+      const int count = std::min(kPacket, x1 - x_start);
+      const EffectTimer timer(estimator_.PixelTimerMask());
+      for (int i = 0; i < count; ++i) {
+        // Without a sampling method nothing draws from the streams: not worth hashing.
+        const PixelStreams pixel =
+            samples_randomly_
+                ? estimator_.sampler().Streams(PixelStream(options_.seed, x_start + i, y))
+                : PixelStreams{};
+        scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
+                                    b.rays[i]);
+        b.paths[i] = estimator_.integrator().Branch(pixel.pixel, streams::kPath);
+      }
+      scene_.accelerator().IntersectPacket(b.rays.data(), count, &b.hits);
+      PixelCounts* counts[kPacket];
+      for (int i = 0; i < count; ++i) {
+        b.counts[i] = one_ray_pixel_;
+        counts[i] = &b.counts[i];
+      }
+      Rgb colours[kPacket];
+      estimator_.integrator().ShadePacket(b.rays.data(), b.hits, count, b.paths.data(), counts,
+                                          colours);
+      // The packet's counts summed in 32 bits (a few rays per pixel), then into the totals.
+      PixelCountsSum packet_counts;
+      for (int i = 0; i < count; ++i) {
+        film.Set(x_start + i, y, colours[i], b.counts[i]);
+        packet_counts.Add(b.counts[i]);
+      }
+      totals += packet_counts.Sum();
+    }
+  }
+
+  const Scene& scene_;
+  const RenderOptions& options_;
+  PixelEstimator estimator_;
+  PixelCounts one_ray_pixel_;      // the counts of a pixel's one camera ray, before shading
+  bool samples_randomly_ = false;  // some effect's method draws random numbers
+};
+
+std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
+  std::array<bool, kEffectCount> tracked{};
+  for (Effect e : kAllEffects) tracked[static_cast<int>(e)] = settings[e].method != Method::kOff;
+  return tracked;
+}
+
+}  // namespace
+
+RenderResult Render(const Scene& scene, const RenderOptions& options) {
+  const int width = scene.camera().width(), height = scene.camera().height();
+  RenderResult result{
+      Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}};
+  const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
+  const TileRenderer renderer(scene, options);
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  result.threads = threads;
+  std::mutex totals_mutex;
+  tbb::enumerable_thread_specific<EffectTicks> effect_ticks;
+
+  const TickClock tick_clock;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
+                              options.show_progress);
+    tbb::task_arena arena(threads);
+    // TBB's hand-overs are invisible to TSan (thread_sanitizer.h): state them, with one
+    // address per direction so that the tiles stay unordered among themselves.
+    TsanRelease(&tiles);  // the film and the scene, made here, to the workers
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const auto& range) {
+        TsanAcquire(&tiles);
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const Tile& tile = tiles[i];
+          size_t pixels_done = 0;
+          SetThreadEffectTicks(&effect_ticks.local());
+          const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
+          SetThreadEffectTicks(nullptr);
+          progress.Add(pixels_done, counts.rays.total());
+          // Integer sums: the order tiles finish in cannot change the totals.
+          std::lock_guard lock(totals_mutex);
+          result.counts += counts;
+          result.pixels_done += pixels_done;
+        }
+        TsanRelease(&result);  // the tiles' pixels, to the caller below
+      });
+    });
+    TsanAcquire(&result);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(
+      [](EffectTicks sum, const EffectTicks& thread) { return sum += thread; }));
+  result.cancelled = result.pixels_done < static_cast<size_t>(width) * height;
+  return result;
+}
+
+}  // namespace adaptrace

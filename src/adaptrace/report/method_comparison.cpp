@@ -1,0 +1,110 @@
+#include <adaptrace/report/method_comparison.h>
+#include <adaptrace/scene/scene_file.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
+#include <adaptrace/util/random.h>
+#include <fmt/format.h>
+
+namespace adaptrace {
+
+namespace {
+
+uint64_t HashText(const std::string& text, uint64_t hash) {
+  for (unsigned char c : text) hash = HashCombine(hash, c);
+  return hash;
+}
+
+// The settings as text, without what cannot change the image: the rays of an effect that
+// is off, the eps of a non-adaptive method, the SQM parameters of other methods.
+std::string SettingsKey(const RenderSettings& settings) {
+  std::string key;
+  for (Effect e : kAllEffects) {
+    const EffectSettings& s = settings[e];
+    key += fmt::format("{}:{}", EffectName(e), MethodName(e, s.method));
+    if (s.method != Method::kOff) key += fmt::format(":{}", s.rays);
+    if (IsAdaptive(s.method)) key += fmt::format(":{}", s.eps);
+    if (s.method == Method::kSqm) key += fmt::format(":{}:{}", s.sqm_depth, s.sqm_reuse);
+    key += ';';
+  }
+  return key;
+}
+
+}  // namespace
+
+RenderSettings ReferenceSettings(const RenderSettings& base, Effect effect, int rays) {
+  RenderSettings settings = base;
+  EffectSettings& s = settings[effect];
+  s.method = effect == Effect::kAa ? Method::kStratified : Method::kUniform;
+  s.rays = rays;
+  return settings;
+}
+
+uint64_t ReferenceSeed(uint64_t seed) { return HashCombine(seed, 0x7265666572656e63ULL); }
+
+std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
+                                         const ReferenceOptions& reference,
+                                         const RenderOptions& options) {
+  if (reference.cache_dir.empty()) return {};
+  // Everything the image depends on: the scene's content (as its file text, without the
+  // name and the scene's own render section, which the image does not depend on), the
+  // settings used and the seed.
+  SceneDescription content = scene.description();
+  content.name.clear();
+  content.render = RenderSettings{};
+  uint64_t hash = HashText(SceneToJson(content), 0x5eed);
+  hash = HashText(SettingsKey(ReferenceSettings(options.settings, effect, reference.rays)), hash);
+  hash = HashCombine(hash, ReferenceSeed(options.seed));
+  return reference.cache_dir / fmt::format("reference-{:016x}.exr", hash);
+}
+
+Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
+                     const RenderOptions& options, bool* rendered) {
+  RenderOptions reference_options = options;
+  reference_options.settings = ReferenceSettings(options.settings, effect, reference.rays);
+  reference_options.seed = ReferenceSeed(options.seed);
+  const std::filesystem::path cached = ReferenceCachePath(scene, effect, reference, options);
+  if (!cached.empty() && std::filesystem::exists(cached)) {
+    if (rendered) *rendered = false;
+    return ReadExr(cached);
+  }
+  const RenderResult result = Render(scene, reference_options);
+  if (result.cancelled) throw ComparisonCancelled("the reference render was interrupted");
+  Image image = result.film.ToImage();
+  if (!cached.empty()) {
+    std::filesystem::create_directories(reference.cache_dir);
+    WriteExr(cached, image);
+  }
+  if (rendered) *rendered = true;
+  return image;
+}
+
+std::vector<MethodResult> CompareMethods(
+    const Scene& scene, const std::vector<MethodRun>& runs, const Image& reference,
+    const RenderOptions& options,
+    const std::function<void(int, int, const std::string&)>& progress) {
+  std::vector<MethodResult> results;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (progress) progress(static_cast<int>(i), static_cast<int>(runs.size()), runs[i].label);
+    RenderOptions run_options = options;
+    run_options.settings = runs[i].settings;
+    RenderResult rendered = Render(scene, run_options);
+    if (rendered.cancelled)
+      throw ComparisonCancelled(fmt::format("the {} render was interrupted", runs[i].label));
+    MethodResult result{runs[i],
+                        rendered.seconds,
+                        rendered.effect_seconds,
+                        rendered.threads,
+                        rendered.counts,
+                        rendered.film.ToImage(),
+                        std::move(rendered.film),
+                        {},
+                        0};
+    result.errors = CompareImages(result.image, reference);
+    result.rays_per_pixel = static_cast<double>(result.counts.rays.total()) /
+                            (static_cast<double>(result.image.width) * result.image.height);
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+}  // namespace adaptrace

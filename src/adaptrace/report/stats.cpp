@@ -1,0 +1,114 @@
+#include <adaptrace/report/stats.h>
+#include <adaptrace/util/errors.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+#include <fstream>
+
+namespace adaptrace {
+
+namespace {
+double MraysPerSecond(const RenderResult& result) {
+  return result.seconds > 0 ? static_cast<double>(result.rays().total()) / result.seconds / 1e6 : 0;
+}
+
+nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
+                          const BasicEffectCounts<uint64_t>& counts, const RenderResult& result) {
+  nlohmann::json json;
+  json["method"] = std::string(MethodName(effect, settings.method));
+  json["points"] = counts.points;
+  json["refined"] = counts.refined;
+  json["rays"] = counts.rays;
+  json["max_rays_per_point"] = counts.max_rays_per_point;
+  json["mean_rays_per_point"] =
+      counts.points ? static_cast<double>(counts.rays) / static_cast<double>(counts.points) : 0.0;
+  json["time_s"] = result.effect_seconds.TotalPerThread(effect, result.threads);
+  json["self_time_s"] = result.effect_seconds.SelfPerThread(effect, result.threads);
+  // eps as the decimal the user wrote (0.05), not the float widened to double.
+  json["settings"] = {{"rays", settings.rays}, {"eps", std::stod(fmt::format("{}", settings.eps))}};
+  if (settings.method == Method::kSqm)
+    json["settings"].update({{"sqm_depth", settings.sqm_depth}, {"sqm_reuse", settings.sqm_reuse}});
+  return json;
+}
+}  // namespace
+
+nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOptions& options,
+                               const RenderResult& result) {
+  const RayCounts& rays = result.rays();
+  nlohmann::json stats;
+  stats["scene"] = scene.name;
+  stats["image"] = {{"width", result.film.width()}, {"height", result.film.height()}};
+  stats["seed"] = options.seed;
+  stats["threads"] = result.threads;
+  stats["time_s"] = result.seconds;
+  stats["interrupted"] = result.cancelled;
+  stats["pixels_rendered"] = result.pixels_done;
+  stats["rays"] = {{"camera", rays.camera},
+                   {"shadow", rays.shadow},
+                   {"reflection", rays.reflection},
+                   {"refraction", rays.refraction},
+                   {"total", rays.total()}};
+  stats["mrays_per_s"] = MraysPerSecond(result);
+  stats["nonfinite_samples"] = result.counts.nonfinite;
+  stats["settings"] = {{"max_depth", scene.max_depth},
+                       {"tile_size", options.tile_size},
+                       {"width", scene.image.width},
+                       {"height", scene.image.height},
+                       {"seed", options.seed}};
+  for (Effect e : kAllEffects)
+    stats["effects"][std::string(EffectName(e))] =
+        EffectJson(e, options.settings[e], result.counts.effect(e), result);
+  return stats;
+}
+
+std::string RenderSummary(const RenderOptions& options, const RenderResult& result) {
+  const RayCounts& r = result.rays();
+  std::string kinds = fmt::format("{} camera + {} shadow", r.camera, r.shadow);
+  if (r.reflection) kinds += fmt::format(" + {} reflection", r.reflection);
+  if (r.refraction) kinds += fmt::format(" + {} refraction", r.refraction);
+  std::string summary = fmt::format("{}x{} in {:.3f} s on {} threads: {} = {} rays, {:.2f} Mrays/s",
+                                    result.film.width(), result.film.height(), result.seconds,
+                                    result.threads, kinds, r.total(), MraysPerSecond(result));
+  for (Effect e : kAllEffects) {
+    const EffectSettings& settings = options.settings[e];
+    const auto& c = result.counts.effect(e);
+    if (settings.method == Method::kOff || c.points == 0) continue;
+    summary += fmt::format(
+        "\n  {:<7} {:<10} {} points, {} refined, {} rays (mean {:.2f}, max {} per point), "
+        "{:.3f} s ({:.3f} s self)",
+        EffectName(e), MethodName(e, settings.method), c.points, c.refined, c.rays,
+        static_cast<double>(c.rays) / static_cast<double>(c.points), c.max_rays_per_point,
+        result.effect_seconds.TotalPerThread(e, result.threads),
+        result.effect_seconds.SelfPerThread(e, result.threads));
+  }
+  return summary;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path temp =
+      path.parent_path() /
+      fmt::format(".{}.tmp-{}-{}", path.filename().string(), getpid(), counter++);
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw InputError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw InputError(fmt::format("cannot write {}: write failed", path.string()));
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temp, path, error);
+  if (error) {
+    std::filesystem::remove(temp, error);
+    throw InputError(fmt::format("cannot write {}: {}", path.string(), error.message()));
+  }
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,18 @@
+#pragma once
+// Triangle meshes from the files users have: OBJ, PLY, glTF 2.0 (.gltf / .glb), through
+// assimp. The whole node hierarchy is flattened into one mesh in scene space.
+
+#include <adaptrace/scene/scene_description.h>
+
+#include <filesystem>
+
+namespace adaptrace {
+
+// Loads every triangle of the file, applies each node's own transform and then
+// `transform`, and returns positions, triangles and (if the file has them) unit normals.
+// Throws InputError naming the file for a missing, unreadable, corrupt or empty mesh, or
+// for non-finite coordinates. `material` is copied into the result.
+TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
+                          int material);
+
+}  // namespace adaptrace

@@ -1,0 +1,144 @@
+#include <adaptrace/scene/render_settings.h>
+#include <adaptrace/util/errors.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+
+namespace adaptrace {
+
+namespace {
+
+using NamedMethod = std::pair<std::string_view, Method>;
+
+const std::vector<NamedMethod>& MethodTable(Effect effect) {
+  static const std::vector<NamedMethod> aa = {
+      {"none", Method::kOff}, {"uniform", Method::kUniform}, {"stratified", Method::kStratified},
+      {"sqm", Method::kSqm},  {"fum", Method::kFum},         {"tum", Method::kTum}};
+  static const std::vector<NamedMethod> shadows = {{"hard", Method::kOff},
+                                                   {"uniform", Method::kUniform},
+                                                   {"sqm", Method::kSqm},
+                                                   {"fpm", Method::kFpm},
+                                                   {"tpm", Method::kTpm}};
+  static const std::vector<NamedMethod> glossy = {
+      {"mirror", Method::kOff}, {"uniform", Method::kUniform}, {"adaptive", Method::kAdaptive}};
+  static const std::vector<NamedMethod> motion = {{"none", Method::kOff},
+                                                  {"uniform", Method::kUniform},
+                                                  {"jittered", Method::kJittered},
+                                                  {"adaptive", Method::kAdaptive}};
+  static const std::vector<NamedMethod> dof = {{"none", Method::kOff},
+                                               {"uniform", Method::kUniform}};
+  switch (effect) {
+    case Effect::kAa:
+      return aa;
+    case Effect::kShadows:
+      return shadows;
+    case Effect::kGlossy:
+      return glossy;
+    case Effect::kMotion:
+      return motion;
+    case Effect::kDof:
+      return dof;
+  }
+  return aa;
+}
+
+}  // namespace
+
+EffectSettings& RenderSettings::operator[](Effect e) {
+  return const_cast<EffectSettings&>(std::as_const(*this)[e]);
+}
+
+const EffectSettings& RenderSettings::operator[](Effect e) const {
+  switch (e) {
+    case Effect::kAa:
+      return aa;
+    case Effect::kShadows:
+      return shadows;
+    case Effect::kGlossy:
+      return glossy;
+    case Effect::kMotion:
+      return motion;
+    case Effect::kDof:
+      return dof;
+  }
+  return aa;
+}
+
+std::string_view EffectName(Effect effect) {
+  switch (effect) {
+    case Effect::kAa:
+      return "aa";
+    case Effect::kShadows:
+      return "shadows";
+    case Effect::kGlossy:
+      return "glossy";
+    case Effect::kMotion:
+      return "motion";
+    case Effect::kDof:
+      return "dof";
+  }
+  return "?";
+}
+
+std::optional<Effect> FindEffect(std::string_view name) {
+  for (Effect e : kAllEffects)
+    if (EffectName(e) == name) return e;
+  return std::nullopt;
+}
+
+std::vector<std::string_view> MethodNames(Effect effect) {
+  std::vector<std::string_view> names;
+  for (const auto& [name, method] : MethodTable(effect)) names.push_back(name);
+  return names;
+}
+
+std::string_view MethodName(Effect effect, Method method) {
+  for (const auto& [name, m] : MethodTable(effect))
+    if (m == method) return name;
+  return "?";
+}
+
+std::optional<Method> ParseMethod(Effect effect, std::string_view name) {
+  for (const auto& [known, method] : MethodTable(effect))
+    if (known == name) return method;
+  return std::nullopt;
+}
+
+bool IsAdaptive(Method method) {
+  switch (method) {
+    case Method::kSqm:
+    case Method::kFum:
+    case Method::kTum:
+    case Method::kFpm:
+    case Method::kTpm:
+    case Method::kAdaptive:
+      return true;
+    default:
+      return false;
+  }
+}
+
+void ValidateEffectSettings(Effect effect, const EffectSettings& s, const std::string& where) {
+  const std::string_view name = EffectName(effect);
+  if (s.rays < 1 || s.rays > kMaxRaysPerPoint)
+    throw InputError(fmt::format("{}: {} rays must be between 1 and {}, got {}", where, name,
+                                 kMaxRaysPerPoint, s.rays));
+  if (!(s.eps >= 0) || !std::isfinite(s.eps))
+    throw InputError(
+        fmt::format("{}: {} eps must be a finite number >= 0, got {}", where, name, s.eps));
+  if (s.sqm_depth < 0 || s.sqm_depth > 8)
+    throw InputError(
+        fmt::format("{}: {} SQM depth must be between 0 and 8, got {}", where, name, s.sqm_depth));
+}
+
+void ValidateRenderSettings(const RenderSettings& settings, const std::string& where) {
+  for (Effect e : kAllEffects) ValidateEffectSettings(e, settings[e], where);
+  if (IsAdaptive(settings.aa.method) && IsAdaptive(settings.motion.method))
+    throw InputError(fmt::format(
+        "{}: aa {} and motion adaptive cannot be combined: both decide a pixel's camera rays; "
+        "use an adaptive method for one and uniform for the other",
+        where, MethodName(Effect::kAa, settings.aa.method)));
+}
+
+}  // namespace adaptrace

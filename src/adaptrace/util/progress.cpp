@@ -1,0 +1,62 @@
+#include <adaptrace/util/progress.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace adaptrace {
+
+ProgressReporter::ProgressReporter(std::string label, uint64_t total_work, bool enabled)
+    : label_(std::move(label)),
+      total_work_(total_work == 0 ? 1 : total_work),
+      start_(std::chrono::steady_clock::now()),
+      drawing_(enabled && isatty(fileno(stderr))) {
+  if (!drawing_) return;
+  printer_ = std::thread([this] {
+    std::unique_lock lock(mutex_);
+    while (!finished_) {
+      Draw(false);
+      wake_.wait_for(lock, std::chrono::milliseconds(250));
+    }
+  });
+}
+
+ProgressReporter::~ProgressReporter() { Finish(); }
+
+void ProgressReporter::Finish() {
+  {
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
+    finished_ = true;
+  }
+  wake_.notify_all();
+  if (printer_.joinable()) printer_.join();
+  if (drawing_) Draw(true);
+}
+
+void ProgressReporter::Draw(bool final_line) const {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const uint64_t done = std::min(work_done_.load(std::memory_order_relaxed), total_work_);
+  const double fraction = static_cast<double>(done) / static_cast<double>(total_work_);
+  const double mrays = elapsed > 0 ? rays_done_.load(std::memory_order_relaxed) / elapsed / 1e6 : 0;
+  constexpr int kBarWidth = 30;
+  const int filled = static_cast<int>(fraction * kBarWidth);
+  std::string bar(filled, '=');
+  if (filled < kBarWidth) bar += '>' + std::string(kBarWidth - filled - 1, ' ');
+  std::string eta = "ETA --";
+  if (fraction > 0.001 && !final_line) eta = "ETA " + FormatDuration(elapsed / fraction - elapsed);
+  if (final_line) eta = "done";
+  fmt::print(stderr, "\r{} [{}] {:5.1f}% {} {} {:.2f} Mrays/s\x1b[K{}", label_, bar, 100 * fraction,
+             FormatDuration(elapsed), eta, mrays, final_line ? "\n" : "");
+  std::fflush(stderr);
+}
+
+std::string FormatDuration(double seconds) {
+  if (seconds < 60) return fmt::format("{:.1f} s", seconds);
+  const auto whole = static_cast<long>(seconds);
+  if (whole < 3600) return fmt::format("{} min {:02} s", whole / 60, whole % 60);
+  return fmt::format("{} h {:02} min", whole / 3600, (whole % 3600) / 60);
+}
+
+}  // namespace adaptrace

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Renders every method of every effect (and the built-in figure scenes) small, into a folder
+# of EXR files (colour and ray-count layers), so that two builds can be byte-compared:
+#   tools/render-matrix.sh BUILD_DIR OUT_DIR            render the matrix with BUILD_DIR/adaptrace
+#   tools/render-matrix.sh --compare DIR_A DIR_B        exit 1 unless every file is the same bits
+# CI renders it with the default build and with -DADAPTRACE_CPU=default and compares them.
+set -euo pipefail
+if [ "${1:-}" = "--compare" ]; then
+  a=$2 b=$3 status=0 n=0
+  for f in "$a"/*.exr; do
+    n=$((n + 1))
+    if ! cmp -s "$f" "$b/$(basename "$f")"; then
+      echo "render-matrix: $(basename "$f") differs between $a and $b" >&2
+      status=1
+    fi
+  done
+  [ "$n" -gt 0 ] || { echo "render-matrix: no renders in $a" >&2; exit 1; }
+  [ "$(ls "$b"/*.exr | wc -l)" -eq "$n" ] || { echo "render-matrix: $a and $b hold different sets" >&2; exit 1; }
+  [ $status -eq 0 ] && echo "render-matrix: $n renders, the same bits in $a and $b"
+  exit $status
+fi
+bin=$1/adaptrace out=$2
+mkdir -p "$out"
+size=(--width 64 --height 48 --threads 2 -q -o "")
+run() {
+  local name=$1
+  shift
+  "$bin" render "$@" "${size[@]}" --exr "$out/$name.exr"
+}
+for m in none uniform stratified sqm fum tum; do run "aa-$m" builtin:fig3 --aa "$m" --aa-rays 16; done
+run aa-sqm-reuse builtin:fig3 --aa sqm --aa-sqm-reuse true
+for m in hard uniform sqm fpm tpm; do run "shadows-$m" builtin:fig5 --shadows "$m" --shadow-rays 32; done
+run shadows-uniform-few builtin:fig5 --shadows uniform --shadow-rays 3
+for m in mirror uniform adaptive; do run "glossy-$m" builtin:fig7 --glossy "$m" --glossy-rays 32; done
+for m in none uniform jittered adaptive; do run "motion-$m" builtin:fig8 --motion "$m" --motion-rays 16; done
+for m in none uniform; do run "dof-$m" builtin:default --dof "$m" --dof-rays 8; done
+for s in default fig1 fig2 fig11 fig12; do run "scene-$s" "builtin:$s"; done
+run combined builtin:default --aa tum --shadows tpm --glossy adaptive --motion uniform --dof uniform --seed 7
