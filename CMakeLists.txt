@@ -89,6 +89,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(assimp REQUIRED)
+# Header-only: Boost.Random's Sobol direction numbers (Joe and Kuo's tables).
+find_package(Boost REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
@@ -98,7 +100,7 @@ add_library(adaptrace_core STATIC ${ADAPTRACE_SOURCES})
 target_include_directories(adaptrace_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(adaptrace_core
   PUBLIC TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE embree OpenEXR::OpenEXR assimp::assimp PkgConfig::STB)
+  PRIVATE embree OpenEXR::OpenEXR assimp::assimp PkgConfig::STB Boost::headers)
 
 if(ADAPTRACE_FUZZ)
   add_subdirectory(fuzz)
