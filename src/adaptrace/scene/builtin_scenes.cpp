@@ -1,4 +1,5 @@
 #include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/hard_cases.h>
 #include <adaptrace/scene/paper_figures.h>
 #include <adaptrace/util/errors.h>
 
@@ -107,6 +108,11 @@ const Registry& Scenes() {
         {"bigmesh", {"the default scene with a 1M-triangle bumpy sphere mesh", BigMeshScene}},
     };
     for (const PaperFigure& figure : PaperFigures()) r[figure.name] = {figure.summary, figure.make};
+    for (const HardCase& c : HardCases()) {
+      r[c.name] = {c.summary, [make = c.make] { return make(true); }};
+      r[c.name + "-featureless"] = {"the " + c.name + " scene without its feature",
+                                    [make = c.make] { return make(false); }};
+    }
     return r;
   }();
   return registry;
