@@ -1,13 +1,35 @@
 // adaptrace: adaptive distributed ray tracing. See `adaptrace --help`.
 
-#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
+
+#include <string>
+#include <string_view>
 
 #include "commands.h"
 #include "interrupts.h"
 
+namespace {
+
+// Every error the CLI prints starts with "adaptrace: error: ". A located one
+// ("scene.json:3:7: error: ...") keeps its location right after it.
+std::string ErrorLine(const std::string& message) {
+  constexpr std::string_view kPrefix = "adaptrace: error: ", kMarker = ": error: ";
+  if (message.rfind(kPrefix, 0) == 0) return message;
+  const size_t marker = message.find(kMarker);
+  if (marker != std::string::npos)
+    return std::string(kPrefix) + message.substr(0, marker) + ": " +
+           message.substr(marker + kMarker.size());
+  return std::string(kPrefix) + message;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"adaptrace: a CPU renderer for adaptive distributed ray tracing"};
+  // Before the subcommands are added: they copy it.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return ErrorLine(e.what()) + "\nRun with --help for more information.\n";
+  });
   app.require_subcommand(1);
   app.footer(
       "Examples:\n"
@@ -31,11 +53,8 @@ int main(int argc, char** argv) {
   } catch (const adaptrace::cli::Interrupted& e) {
     fmt::print(stderr, "{}\n", e.what());
     return adaptrace::cli::kInterruptedExitCode;
-  } catch (const adaptrace::InputError& e) {
-    fmt::print(stderr, "{}\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "adaptrace: error: {}\n", e.what());
+  } catch (const std::exception& e) {  // InputError and anything unexpected alike
+    fmt::print(stderr, "{}\n", ErrorLine(e.what()));
     return 1;
   }
   return 0;

@@ -1,11 +1,12 @@
 // adaptrace render [SCENE] [-o out.png] [--exr out.exr] [--width W] [--height H]
-//                  [--threads N] [--seed S] [--stats F]
+//                  [--threads N] [--seed S] [--stats F] [--heatmap F] [--frame] ...
 
 #include <adaptrace/render/film.h>
 #include <adaptrace/render/renderer.h>
 #include <adaptrace/report/heatmaps.h>
 #include <adaptrace/report/stats.h>
 #include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/framing.h>
 #include <adaptrace/scene/scene_source.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
@@ -14,12 +15,13 @@
 #include <fmt/ranges.h>
 
 #include <array>
-#include <filesystem>
+#include <charconv>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
 #include "interrupts.h"
+#include "render_outputs.h"
 
 namespace adaptrace::cli {
 
@@ -41,11 +43,14 @@ struct RenderArguments {
   std::string stats;
   std::string heatmap;
   std::string heatmap_effect;
+  std::string heatmap_scale = "auto";
   std::optional<int> width, height;
   int threads = 0;
-  uint64_t seed = 0;
+  std::string seed = "0";  // parsed here: CLI11 would wrap -1 and 2^64 silently
+  std::string memory_limit;
   int tile_size = 16;
   bool quiet = false;
+  bool frame = false;
   std::array<EffectFlags, kEffectCount> effects;
 };
 
@@ -85,18 +90,20 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                      fmt::format("{} method: {}", EffectName(e), fmt::join(methods, "|")))
         ->check(CLI::IsMember(methods))
         ->group(group);
+    const bool has_sqm = e == Effect::kAa || e == Effect::kShadows;
     render
-        ->add_option(
-            fmt::format("{}-rays", names.prefix), flags.rays,
-            "Rays per point: N for uniform methods, the maximum for adaptive ones (SQM: see "
-            "the depth)")
+        ->add_option(fmt::format("{}-rays", names.prefix), flags.rays,
+                     has_sqm ? "Rays per point: N for uniform methods, the maximum for adaptive "
+                               "ones (SQM: see the depth)"
+                             : "Rays per point: N for uniform methods, the maximum for adaptive "
+                               "ones")
         ->group(group);
     if (e == Effect::kDof) continue;
     render
         ->add_option(fmt::format("{}-eps", names.prefix), flags.eps,
                      "Adaptive threshold: max channel difference in linear RGB")
         ->group(group);
-    if (e == Effect::kAa || e == Effect::kShadows) {
+    if (has_sqm) {
       render
           ->add_option(fmt::format("{}-sqm-depth", names.prefix), flags.sqm_depth,
                        "SQM: quadrant recursion levels below the first 4 samples")
@@ -109,57 +116,98 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
-// "out.png" + "-aa" -> "out-aa.png"
-std::string WithSuffix(const std::string& path, const std::string& suffix) {
-  const std::filesystem::path p(path);
-  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+uint64_t ParseSeed(const std::string& text) {
+  uint64_t seed = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size())
+    throw InputError(fmt::format(
+        "--seed {}: expected a whole number from 0 to 18446744073709551615 (2^64 - 1)", text));
+  return seed;
 }
 
-// --heatmap FILE: for each effect that is on, FILE-<effect>.png and FILE-<effect>-overlay.png,
-// plus FILE-combined.png; with --heatmap-effect E, just FILE.png and FILE-overlay.png for E.
-std::vector<std::string> WriteHeatmaps(const RenderArguments& args, const RenderOptions& options,
-                                       const RenderResult& result) {
+// --width and --height are blamed on themselves, not on the scene they override.
+void CheckSizeFlag(const char* flag, const std::optional<int>& value) {
+  if (!value) return;
+  if (*value <= 0)
+    throw InputError(
+        fmt::format("{} {}: the image size must be positive (at least 1 pixel)", flag, *value));
+  if (*value > kMaxImageSide)
+    throw InputError(fmt::format("{} {}: the image size is too large (at most {} per side)", flag,
+                                 *value, kMaxImageSide));
+}
+
+void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
+
+// Warnings about settings that run but waste the time they take.
+void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
+  const EffectSettings& dof = description.render.dof;
+  if (dof.method != Method::kOff && description.camera.aperture_radius == 0)
+    Warn(fmt::format(
+        "--dof {} with the camera's aperture 0 ({}): a pinhole has no depth of field, so the {} "
+        "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
+        "e.g. 0.05) or use --dof none",
+        MethodName(Effect::kDof, dof.method), description.name, dof.rays));
+  const int granted = GrantedThreads(args.threads);
+  if (args.threads > granted)
+    Warn(fmt::format("--threads {} asked, {} granted ({} cores)", args.threads, granted,
+                     AvailableThreads()));
+}
+
+std::vector<OutputFile> Outputs(const RenderArguments& args,
+                                const std::vector<HeatmapFile>& heatmaps) {
+  std::vector<OutputFile> outputs;
+  if (!args.png.empty()) outputs.push_back({"-o", args.png});
+  if (!args.exr.empty()) outputs.push_back({"--exr", args.exr});
+  if (!args.stats.empty()) outputs.push_back({"--stats", args.stats});
+  for (const HeatmapFile& file : heatmaps) outputs.push_back({"--heatmap", file.path});
+  return outputs;
+}
+
+// Writes the planned heatmaps; returns "FILE (what its colours mean)" for each.
+std::vector<std::string> WriteHeatmaps(const std::vector<HeatmapFile>& files, HeatmapScale scale,
+                                       const RenderOptions& options, const RenderResult& result) {
   std::vector<std::string> written;
-  const auto write = [&](const std::string& path, const Image& image) {
-    WritePng(path, image);
-    written.push_back(path);
-  };
-  for (Effect e : kAllEffects) {
-    if (!args.heatmap_effect.empty() && EffectName(e) != args.heatmap_effect) continue;
-    if (!result.film.tracks(e)) {
-      if (!args.heatmap_effect.empty())
-        throw InputError(fmt::format("--heatmap-effect {}: that effect is off in this render",
-                                     args.heatmap_effect));
-      continue;
-    }
-    const std::string base = args.heatmap_effect.empty()
-                                 ? WithSuffix(args.heatmap, fmt::format("-{}", EffectName(e)))
-                                 : args.heatmap;
-    write(base, EffectHeatmap(result.film, e, options.settings[e]));
-    write(WithSuffix(base, "-overlay"), EffectHeatmapOverlay(result.film, e, options.settings[e]));
+  for (const HeatmapFile& file : files) {
+    const ReadableHeatmap map =
+        file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
+                    : ReadableCombinedHeatmap(result.film, options.settings, scale);
+    WritePng(file.path, map.image);
+    written.push_back(fmt::format("{} ({} {})", file.path, map.range.Describe(),
+                                  file.effect ? "rays per point" : "rays per pixel"));
   }
-  if (args.heatmap_effect.empty())
-    write(WithSuffix(args.heatmap, "-combined"), CombinedHeatmap(result.film, options.settings));
   return written;
 }
 
 void RunRender(const RenderArguments& args) {
+  const uint64_t seed = ParseSeed(args.seed);
+  if (!args.memory_limit.empty()) {
+    const std::optional<uint64_t> limit = ParseByteCount(args.memory_limit);
+    if (!limit)
+      throw InputError(
+          fmt::format("--memory-limit {}: expected a byte count such as 8G, 512M or 1000000",
+                      args.memory_limit));
+    SetMemoryLimit(limit);
+  }
+  CheckSizeFlag("--width", args.width);
+  CheckSizeFlag("--height", args.height);
+  const HeatmapScale heatmap_scale = *ParseHeatmapScale(args.heatmap_scale);  // CLI11 checked it
+
   SceneDescription description = LoadSceneSource(args.scene);
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   ApplyEffectFlags(args, description.render);
-  CheckImageSize(description.image.width, description.image.height, description.name);
+  CheckImageSize(description.image.width, description.image.height,
+                 args.width || args.height ? "--width/--height" : description.name);
   CheckMemory(
       EstimateRender(
           description, description.render,
           {.png = !args.png.empty(), .exr = !args.exr.empty(), .heatmaps = !args.heatmap.empty()}),
       description.name);
+  const Bounds bounds = SceneBounds(description);
+  if (args.frame)
+    FrameBounds(bounds, description.image.width, description.image.height, description.camera);
 
-  // Refuse unwritable outputs before spending minutes on the render.
-  if (!args.png.empty()) CheckWritable(args.png);
-  if (!args.exr.empty()) CheckWritable(args.exr);
-  if (!args.stats.empty()) CheckWritable(args.stats);
-  if (!args.heatmap.empty()) CheckWritable(args.heatmap);
+  // Refuse unwritable or clashing outputs before spending minutes on the render.
   if (!args.heatmap_effect.empty()) {
     if (args.heatmap.empty()) throw InputError("--heatmap-effect needs --heatmap FILE to write to");
     const Effect chosen = *FindEffect(args.heatmap_effect);
@@ -167,6 +215,12 @@ void RunRender(const RenderArguments& args) {
       throw InputError(fmt::format("--heatmap-effect {}: that effect is off in this render",
                                    args.heatmap_effect));
   }
+  const std::vector<HeatmapFile> heatmap_files =
+      PlanHeatmaps(args.heatmap, args.heatmap_effect, description.render);
+  const std::vector<OutputFile> outputs = Outputs(args, heatmap_files);
+  CheckDistinctOutputs(outputs);
+  for (const OutputFile& output : outputs) CheckWritable(output.path);
+  WarnAboutSettings(args, description);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
   const Scene scene(std::move(description));
@@ -174,7 +228,7 @@ void RunRender(const RenderArguments& args) {
   RenderOptions options;
   options.settings = scene.description().render;
   options.threads = args.threads;
-  options.seed = args.seed;
+  options.seed = seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
   options.cancel = &interrupted;
@@ -183,27 +237,36 @@ void RunRender(const RenderArguments& args) {
   const Image image = result.film.ToImage();
   if (!args.png.empty()) WritePng(args.png, image);
   if (!args.exr.empty()) WriteExr(args.exr, image);
-  std::vector<std::string> heatmaps;
-  if (!args.heatmap.empty()) heatmaps = WriteHeatmaps(args, options, result);
-  if (!args.stats.empty())
-    WriteFileAtomically(args.stats,
-                        RenderStatsJson(scene.description(), options, result).dump(2) + "\n");
+  const std::vector<std::string> heatmaps =
+      WriteHeatmaps(heatmap_files, heatmap_scale, options, result);
+  if (!args.stats.empty()) {
+    nlohmann::json stats = RenderStatsJson(scene.description(), options, result);
+    if (!bounds.Empty())
+      stats["bounds"] = {{"min", {bounds.min.x, bounds.min.y, bounds.min.z}},
+                         {"max", {bounds.max.x, bounds.max.y, bounds.max.z}}};
+    WriteFileAtomically(args.stats, stats.dump(2) + "\n");
+  }
 
   if (result.cancelled) {
     const size_t total = static_cast<size_t>(result.film.width()) * result.film.height();
     std::vector<std::string> written;
-    for (const std::string& path : {args.png, args.exr, args.stats})
-      if (!path.empty()) written.push_back(path);
-    written.insert(written.end(), heatmaps.begin(), heatmaps.end());
+    for (const OutputFile& output : outputs) written.push_back(output.path);
     throw Interrupted(
         fmt::format("adaptrace: interrupted: {} of {} pixels rendered (the rest black); wrote {}",
                     result.pixels_done, total, fmt::join(written, ", ")));
   }
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
+    fmt::print(stderr, "  bounds  {}\n", FormatBounds(bounds));
+    if (args.frame) {
+      const CameraDescription& c = scene.description().camera;
+      fmt::print(stderr,
+                 "  framed  eye [{:.4g}, {:.4g}, {:.4g}], target [{:.4g}, {:.4g}, {:.4g}]\n",
+                 c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z);
+    }
     for (const std::string& path : {args.png, args.exr, args.stats})
       if (!path.empty()) fmt::print("adaptrace: wrote {}\n", path);
-    for (const std::string& path : heatmaps) fmt::print("adaptrace: wrote {}\n", path);
+    for (const std::string& heatmap : heatmaps) fmt::print("adaptrace: wrote {}\n", heatmap);
   }
 }
 
@@ -221,6 +284,7 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
       "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
       "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
+      "  adaptrace render mesh-scene.json --frame          camera moved to see the whole scene\n"
       "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();
   render->add_option("-o,--output", args->png, "PNG output (8-bit sRGB); empty to skip")
@@ -231,8 +295,13 @@ Command AddRenderCommand(CLI::App& app) {
   render->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  render->add_option("--seed", args->seed, "Random seed: same seed, same image")
+  render->add_option("--seed", args->seed, "Random seed, 0 to 2^64 - 1: same seed, same image")
       ->capture_default_str();
+  render->add_option("--memory-limit", args->memory_limit,
+                     "Memory budget, e.g. 8G (default: half of MemAvailable, or "
+                     "ADAPTRACE_MEMORY_LIMIT)");
+  render->add_flag("--frame", args->frame,
+                   "Move the camera (same direction) so the scene's bounds fill the view");
   render->add_option("--tile-size", args->tile_size, "Tile side in pixels")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
@@ -247,6 +316,12 @@ Command AddRenderCommand(CLI::App& app) {
       ->add_option("--heatmap-effect", args->heatmap_effect,
                    "Only this effect's heatmap, as FILE.png and FILE-overlay.png")
       ->check(CLI::IsMember(effect_names));
+  render
+      ->add_option("--heatmap-scale", args->heatmap_scale,
+                   "Heatmap colours over the counts' own range: linear, log, or auto (log when "
+                   "the counts span 10x or more)")
+      ->check(CLI::IsMember({"linear", "log", "auto"}))
+      ->capture_default_str();
   AddEffectOptions(render, *args);
   return {render, [args] { RunRender(*args); }};
 }

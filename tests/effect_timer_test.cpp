@@ -83,8 +83,7 @@ RenderResult RenderFig(const char* name, RenderSettings settings, int threads) {
 }
 
 TEST(EffectTimer, RenderChargesEachEffectThatIsOnAndNestsShadowsInThePixels) {
-  SceneDescription description = MakeBuiltinScene("default");
-  RenderSettings settings = description.render;
+  RenderSettings settings;  // only aa and shadows on, whatever the scene's own settings
   settings.aa = {Method::kUniform, 4};
   settings.shadows = {Method::kUniform, 8};
   settings.glossy.method = Method::kOff;
@@ -105,7 +104,7 @@ TEST(EffectTimer, StatsGiveEachEffectsTimeNextToItsCounts) {
   SceneDescription description = MakeBuiltinScene("default");
   description.image = {32, 24};
   RenderOptions options;
-  options.settings = description.render;
+  options.settings = RenderSettings{};  // only aa on, whatever the scene's own settings
   options.settings.aa = {Method::kTum, 16};
   options.threads = 2;
   const Scene scene(description);

@@ -298,5 +298,176 @@ TEST(CombinedHeatmap, FromARenderMarksThePenumbra) {
     }
 }
 
+// ----------------------------------------------------------------------------------------
+// Readable maps (render --heatmap): the counts' own range on a linear or log scale, a
+// monotone colour ramp, and a legend strip with the counts.
+
+TEST(HeatRange, AutoPicksLogWhenTheCountsSpanTenTimesOrMore) {
+  EXPECT_TRUE(ChooseHeatRange(HeatmapScale::kAuto, 4, 68).log);
+  EXPECT_TRUE(ChooseHeatRange(HeatmapScale::kAuto, 5, 50).log);
+  EXPECT_FALSE(ChooseHeatRange(HeatmapScale::kAuto, 5, 49).log);
+  EXPECT_FALSE(ChooseHeatRange(HeatmapScale::kAuto, 16, 24).log);
+  EXPECT_FALSE(ChooseHeatRange(HeatmapScale::kLinear, 1, 1000).log);
+  EXPECT_TRUE(ChooseHeatRange(HeatmapScale::kLog, 16, 24).log);
+  // One value everywhere: nothing to scale, everything at the top.
+  const HeatRange flat = ChooseHeatRange(HeatmapScale::kLog, 16, 16);
+  EXPECT_FALSE(flat.log);
+  EXPECT_EQ(flat(16), 1.0f);
+  EXPECT_EQ(ParseHeatmapScale("log"), HeatmapScale::kLog);
+  EXPECT_EQ(ParseHeatmapScale("auto"), HeatmapScale::kAuto);
+  EXPECT_EQ(ParseHeatmapScale("linear"), HeatmapScale::kLinear);
+  EXPECT_EQ(ParseHeatmapScale("loud"), std::nullopt);
+  EXPECT_EQ(HeatmapScaleName(HeatmapScale::kLog), "log");
+}
+
+TEST(HeatRange, MapsTheEndsToZeroAndOneAndInverts) {
+  const HeatRange linear{false, 4, 68}, log{true, 4, 64};
+  EXPECT_FLOAT_EQ(linear(4), 0);
+  EXPECT_FLOAT_EQ(linear(36), 0.5f);
+  EXPECT_FLOAT_EQ(linear(68), 1);
+  EXPECT_FLOAT_EQ(linear(100), 1) << "clamped";
+  EXPECT_FLOAT_EQ(log(4), 0);
+  EXPECT_FLOAT_EQ(log(16), 0.5f) << "the geometric middle";
+  EXPECT_FLOAT_EQ(log(64), 1);
+  EXPECT_NEAR(log.CountAt(0.5f), 16, 1e-4);
+  EXPECT_NEAR(linear.CountAt(0.25f), 20, 1e-4);
+  EXPECT_EQ(log.Describe(), "log scale, 4 to 64");
+  EXPECT_EQ(HeatRange({false, 16, 16}).Describe(), "16 everywhere");
+}
+
+TEST(HeatRamp, LuminanceGrowsWithTheHeatForEveryEffectColour) {
+  for (Effect e : kAllEffects) {
+    float previous = -1;
+    for (int i = 0; i <= 100; ++i) {
+      const float luminance = Luminance(HeatRamp(EffectColour(e), i / 100.0f));
+      EXPECT_GT(luminance, previous) << EffectName(e) << " at " << i;
+      previous = luminance;
+    }
+    // The fewest rays are a dark shade, not black: black means no points.
+    EXPECT_GT(Luminance(HeatRamp(EffectColour(e), 0)), 0.01f) << EffectName(e);
+  }
+}
+
+TEST(FormatCount, IsShortAndRound) {
+  EXPECT_EQ(FormatCount(4), "4");
+  EXPECT_EQ(FormatCount(5.4), "5.4");
+  EXPECT_EQ(FormatCount(340), "340");
+  EXPECT_EQ(FormatCount(1757), "1757");
+  EXPECT_EQ(FormatCount(12345), "12.3k");
+  EXPECT_EQ(FormatCount(1.5e6), "1.5M");
+}
+
+TEST(DigitFont, DrawsTheGlyphCellsAndNothingElse) {
+  Image image(8, 7);
+  DrawText(image, 1, 1, "1", 1, Rgb(1.0f));
+  const char* expected[] = {"........", "..#.....", ".##.....", "..#.....",
+                            "..#.....", ".###....", "........"};
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 8; ++x)
+      EXPECT_EQ(image.at(x, y).x == 1.0f, expected[y][x] == '#') << x << "," << y;
+  EXPECT_EQ(TextWidth("10", 1), 7);
+  EXPECT_EQ(TextWidth("10", 3), 21);
+  EXPECT_EQ(TextWidth("1.5M", 1), 3 + 1 + 1 + 1 + 3 + 1 + 5);
+  // Every digit has ink, and no two digits look the same.
+  std::vector<std::vector<bool>> seen;
+  for (char c = '0'; c <= '9'; ++c) {
+    Image digit(3, 5);
+    DrawText(digit, 0, 0, std::string(1, c), 1, Rgb(1.0f));
+    std::vector<bool> cells;
+    for (const Rgb& p : digit.pixels) cells.push_back(p.x == 1.0f);
+    EXPECT_NE(std::count(cells.begin(), cells.end(), true), 0) << c;
+    EXPECT_EQ(std::find(seen.begin(), seen.end(), cells), seen.end()) << c;
+    seen.push_back(cells);
+  }
+}
+
+// A film whose shadow points average 5 to 68 rays (most at 5, as an adaptive method's),
+// with a row of pixels without points.
+Film SpreadShadowFilm(int width, int height) {
+  Film film(width, height, kTrackAll);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const uint32_t rays = y == 0 ? 0 : (x == width - 1 ? 68 : 5 + (x % 4 == 0 ? x : 0));
+      film.Set(x, y, Rgb(0.4f), EffectCounts(Effect::kShadows, rays ? 1 : 0, rays));
+    }
+  return film;
+}
+
+TEST(ReadableHeatmap, ColoursFollowTheCountsOwnRangeWithALegendBelow) {
+  const int width = 64, height = 10;
+  const Film film = SpreadShadowFilm(width, height);
+  const ReadableHeatmap map =
+      ReadableEffectHeatmap(film, Effect::kShadows, HeatmapScale::kAuto, false);
+  EXPECT_TRUE(map.range.log) << "5 to 68 spans more than 10x";
+  EXPECT_EQ(map.range.low, 5);
+  EXPECT_EQ(map.range.high, 68);
+  ASSERT_EQ(map.image.width, width);
+  ASSERT_EQ(map.image.height, height + LegendHeight(width));
+  const Rgb green = EffectColour(Effect::kShadows);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const auto& c = film.effect(Effect::kShadows, x, y);
+      const Rgb expected =
+          c.points ? HeatRamp(green, map.range(static_cast<double>(c.rays))) : Rgb(0.0f);
+      ExpectDisplayed(map.image, x, y, expected, "shadows");
+    }
+  // The most rays reach the top of the ramp, not 68 / 256 of it.
+  ExpectDisplayed(map.image, width - 1, 1, HeatRamp(green, 1), "max");
+  // The legend: a bar from the ramp's bottom to its top, and white digits under it.
+  const int cell = LegendCell(width), bar = height + 2 * cell;
+  ExpectDisplayed(map.image, 2 * cell, bar, HeatRamp(green, 0), "bar start");
+  ExpectDisplayed(map.image, width - 2 * cell - 1, bar, HeatRamp(green, 1), "bar end");
+  int ink = 0;
+  for (int y = bar + 6 * cell; y < map.image.height; ++y)
+    for (int x = 0; x < width; ++x) ink += map.image.at(x, y) == Rgb(1.0f);
+  EXPECT_GT(ink, 2 * 7) << "at least the two end labels";
+  // --heatmap-scale linear: the same counts, a linear range.
+  const ReadableHeatmap linear =
+      ReadableEffectHeatmap(film, Effect::kShadows, HeatmapScale::kLinear, true);
+  EXPECT_FALSE(linear.range.log);
+  EXPECT_EQ(linear.image.height, height + LegendHeight(width));
+}
+
+// With a uniform effect on, every pixel "spent extra rays": the old combined map is one
+// colour. The readable one shows the total rays per pixel, tinted where adaptive methods
+// refined.
+TEST(ReadableHeatmap, CombinedMapIsInformativeWithAUniformEffect) {
+  const int width = 32, height = 8;
+  RenderSettings settings;
+  settings.aa = {Method::kTum, 16};
+  settings.shadows = {Method::kUniform, 16};
+  Film film(width, height, kTrackAll);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      // Columns 0-7: 5 camera rays, a shadow point each; 8-23: a mirror doubles the
+      // points; 24-31: TUM refined, 21 camera rays.
+      const bool refined = x >= 24, mirror = x >= 8 && x < 24;
+      const uint32_t camera = refined ? 21 : 5, shadow_points = mirror ? 2 * camera : camera;
+      PixelCounts counts = EffectCounts(Effect::kAa, 1, camera, refined);
+      counts.effect(Effect::kShadows) =
+          EffectCounts(Effect::kShadows, shadow_points, 16 * shadow_points)
+              .effect(Effect::kShadows);
+      counts.rays.camera = camera;
+      counts.rays.reflection = mirror ? camera : 0;
+      counts.rays.shadow = 16 * shadow_points;
+      film.Set(x, y, Rgb(0.3f), counts);
+    }
+  const Image old_map = CombinedHeatmap(film, settings);
+  EXPECT_EQ(old_map.at(0, 0), old_map.at(12, 0)) << "the old map cannot tell these apart";
+  const ReadableHeatmap map = ReadableCombinedHeatmap(film, settings, HeatmapScale::kAuto);
+  EXPECT_EQ(map.range.low, 5 + 16 * 5);
+  EXPECT_EQ(map.range.high, 21 + 16 * 21);
+  EXPECT_FALSE(map.range.log) << "85 to 357: less than 10x";
+  ASSERT_EQ(map.image.height, height + LegendHeight(width));
+  const Rgb background = map.image.at(0, 0), shadowed = map.image.at(12, 0),
+            refined = map.image.at(28, 0);
+  EXPECT_NE(background, shadowed);
+  EXPECT_LT(Luminance(background), Luminance(shadowed)) << "more rays, lighter";
+  EXPECT_EQ(shadowed.x, shadowed.y) << "a uniform method does not tint";
+  EXPECT_EQ(shadowed.y, shadowed.z);
+  EXPECT_GT(refined.x, 2 * refined.y) << "TUM refined: aa red";
+  ExpectDisplayed(map.image, 28, 0, Rgb(1, 0, 0) * (0.15f + 0.85f * 1.0f), "refined, most rays");
+}
+
 }  // namespace
 }  // namespace adaptrace

@@ -39,6 +39,38 @@ TEST(MemoryBudget, ParsesMemAvailableFromProcMeminfo) {
   EXPECT_EQ(ParseMemAvailable("MemAvailable: lots\n"), std::nullopt);
 }
 
+// Without a limit: half of MemAvailable (the machine may be shared), else half of the
+// physical memory, else no limit.
+TEST(MemoryBudget, DefaultsToHalfOfMemAvailable) {
+  const MemoryBudget budget =
+      DefaultMemoryBudget("MemTotal: 24576000 kB\nMemAvailable: 22000000 kB\n", uint64_t{1} << 40);
+  EXPECT_EQ(budget.bytes, uint64_t{11000000} * 1024);
+  EXPECT_EQ(budget.source, "half of MemAvailable 21.0 GiB");
+  const MemoryBudget physical = DefaultMemoryBudget("MemTotal: 100 kB\n", uint64_t{8} << 30);
+  EXPECT_EQ(physical.bytes, uint64_t{4} << 30);
+  EXPECT_EQ(physical.source, "half of the physical memory 8.0 GiB");
+  EXPECT_EQ(DefaultMemoryBudget("", 0).bytes, ~uint64_t{0});
+  // The 16384 x 16384 render of the issue (17 GB) on a shared 24 GB machine is refused.
+  SceneDescription scene = MakeBuiltinScene("default");
+  scene.image = {16384, 16384};
+  EXPECT_THROW(CheckMemory(EstimateRender(scene, scene.render, {}), "builtin:default", budget),
+               InputError);
+}
+
+// --memory-limit (SetMemoryLimit) wins over the environment.
+TEST(MemoryBudget, TheCommandLineLimitWinsOverTheEnvironment) {
+  const ScopedEnv limit("ADAPTRACE_MEMORY_LIMIT", "64M");
+  SetMemoryLimit(uint64_t{3} << 30);
+  const MemoryBudget budget = CurrentMemoryBudget();
+  SetMemoryLimit(std::nullopt);
+  EXPECT_EQ(budget.bytes, uint64_t{3} << 30);
+  EXPECT_EQ(budget.source, "--memory-limit");
+  EXPECT_EQ(CurrentMemoryBudget().bytes, uint64_t{64} << 20);
+  EXPECT_EQ(CurrentMemoryBudget().source, "ADAPTRACE_MEMORY_LIMIT");
+  EXPECT_EQ(ParseByteCount("512M"), uint64_t{512} << 20);
+  EXPECT_EQ(ParseByteCount("12X"), std::nullopt);
+}
+
 TEST(MemoryBudget, AvailableMemoryIsWhatTheMachineHasOrTheLimit) {
   unsetenv("ADAPTRACE_MEMORY_LIMIT");
   const uint64_t available = AvailableMemory();
@@ -105,15 +137,16 @@ TEST(MemoryBudget, RefusesWithTheBreakdownWhenTheEstimateExceedsWhatIsAvailable)
   MemoryEstimate estimate;
   estimate.Add("film", 3.0 * (1 << 30));
   estimate.Add("EXR", 1.0 * (1 << 30));
-  EXPECT_NO_THROW(CheckMemory(estimate, "scene.json", uint64_t{5} << 30));
+  EXPECT_NO_THROW(CheckMemory(estimate, "scene.json", {uint64_t{5} << 30, "test"}));
   try {
-    CheckMemory(estimate, "scene.json", uint64_t{2} << 30);
+    CheckMemory(estimate, "scene.json", {uint64_t{2} << 30, "half of MemAvailable 4.0 GiB"});
     FAIL() << "no refusal";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               "scene.json: error: not enough memory: this needs about 4.0 GiB (film 3.0 GiB, EXR "
-              "1.0 GiB), but only 2.0 GiB are available (MemAvailable, or "
-              "ADAPTRACE_MEMORY_LIMIT); nothing was written");
+              "1.0 GiB), but the memory budget is 2.0 GiB (half of MemAvailable 4.0 GiB); "
+              "nothing was written. To allow more, give render --memory-limit SIZE or set "
+              "ADAPTRACE_MEMORY_LIMIT=SIZE (e.g. 8G)");
   }
 }
 
@@ -144,10 +177,14 @@ TEST(MemoryBudgetCli, RenderThatDoesNotFitIsRefusedBeforeAnythingIsWritten) {
                               (folder / "heat.png").string() + "' --aa tum",
                           folder);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("builtin:default: error: not enough memory: this needs about"),
+  EXPECT_EQ(
+      run.err.rfind("adaptrace: error: builtin:default: not enough memory: this needs about", 0),
+      0u)
+      << run.err;
+  EXPECT_NE(run.err.find("the memory budget is 64.0 MiB (ADAPTRACE_MEMORY_LIMIT)"),
             std::string::npos)
       << run.err;
-  EXPECT_NE(run.err.find("but only 64.0 MiB are available"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--memory-limit"), std::string::npos) << run.err;
   EXPECT_EQ(OutputFileCount(folder), 0) << "a refused run left a file behind";
   // The same render at a size that fits runs.
   const auto small = RunCli(
@@ -182,7 +219,8 @@ TEST(MemoryBudgetCli, ComparisonThatDoesNotFitInThisMachineIsRefusedBeforeTheFol
           out.string() + "'",
       folder);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("builtin:fig5: error: not enough memory"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("adaptrace: error: builtin:fig5: not enough memory"), std::string::npos)
+      << run.err;
   EXPECT_NE(run.err.find("runs' films and images"), std::string::npos) << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -195,7 +233,8 @@ TEST(MemoryBudgetCli, FiguresThatDoNotFitAreRefusedBeforeTheFolderExists) {
       "figures --only fig3 --width 1000 --height 1000 --no-cache -q --out '" + out.string() + "'",
       folder);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("builtin:fig3: error: not enough memory"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("adaptrace: error: builtin:fig3: not enough memory"), std::string::npos)
+      << run.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

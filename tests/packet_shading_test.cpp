@@ -66,6 +66,7 @@ class PacketShading : public ::testing::TestWithParam<PacketCase> {};
 TEST_P(PacketShading, EqualsShadingEachRayAlone) {
   SceneDescription description = GetParam().scene();
   description.image = {64, 48};
+  description.render = {};  // the case's shadows only (builtin:default turns on more)
   description.render.shadows.method = GetParam().shadows;
   description.render.shadows.rays = GetParam().shadow_rays;
   const Scene scene(description);

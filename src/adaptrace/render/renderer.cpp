@@ -6,6 +6,7 @@
 #include <adaptrace/util/thread_sanitizer.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -140,13 +141,24 @@ std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
 
 }  // namespace
 
+int AvailableThreads() {
+  const int allowed = static_cast<int>(
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  return std::max(1, allowed);
+}
+
+int GrantedThreads(int requested) {
+  const int available = AvailableThreads();
+  return requested > 0 ? std::min(requested, available) : available;
+}
+
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int width = scene.camera().width(), height = scene.camera().height();
   RenderResult result{
       Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}};
   const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
   const TileRenderer renderer(scene, options);
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  const int threads = GrantedThreads(options.threads);
   result.threads = threads;
   std::mutex totals_mutex;
   tbb::enumerable_thread_specific<EffectTicks> effect_ticks;

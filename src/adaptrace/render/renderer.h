@@ -15,7 +15,7 @@ namespace adaptrace {
 
 struct RenderOptions {
   RenderSettings settings;  // how each distributed effect is sampled
-  int threads = 0;          // 0 = all hardware threads
+  int threads = 0;          // 0 = all hardware threads; more than TBB allows is clamped
   int tile_size = 16;
   uint64_t seed = 0;
   bool show_progress = false;
@@ -28,7 +28,7 @@ struct RenderResult {
   Film film;
   RenderCounts counts;  // totals: rays by kind, and per effect
   double seconds = 0;   // wall time of the render itself (not scene loading)
-  int threads = 0;      // threads actually used
+  int threads = 0;      // threads granted (GrantedThreads), as the per-effect times use
   bool cancelled = false;
   size_t pixels_done = 0;  // pixels actually rendered (all of them unless cancelled)
   // Thread time inside each effect's estimator (effect_timer.h), summed over threads.
@@ -37,5 +37,12 @@ struct RenderResult {
 };
 
 RenderResult Render(const Scene& scene, const RenderOptions& options);
+
+// The threads a render asking for `requested` (0 = all) gets: at most what oneTBB allows
+// this process (tbb::global_control's max_allowed_parallelism, by default the cores in the
+// affinity mask). Asking TBB for more only makes it print a warning and run that many.
+int GrantedThreads(int requested);
+// What GrantedThreads(0) gives: the threads TBB would use for a render.
+int AvailableThreads();
 
 }  // namespace adaptrace

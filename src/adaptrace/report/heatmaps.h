@@ -15,8 +15,12 @@
 // per point.
 
 #include <adaptrace/render/film.h>
+#include <adaptrace/report/heatmap_legend.h>
 #include <adaptrace/scene/render_settings.h>
 #include <adaptrace/util/image.h>
+
+#include <optional>
+#include <string_view>
 
 namespace adaptrace {
 
@@ -35,5 +39,41 @@ Image CombinedHeatmap(const Film& film, const RenderSettings& settings);
 
 // Whether `effect` spent extra rays on pixel (x, y), as the combined map shows it.
 bool SpentExtraRays(const Film& film, Effect effect, const EffectSettings& settings, int x, int y);
+
+// ----------------------------------------------------------------------------------------
+// Readable maps, as `adaptrace render --heatmap` writes them. The maps above share one
+// scale across methods (the compare reports put them side by side); on its own such a map
+// of a method that averages 5 of 256 rays is almost black. These use the counts' own
+// range instead, on a linear or a logarithmic scale, and carry a legend strip below the
+// image (heatmap_legend.h) that gives the counts.
+//
+// Effect map: per pixel the effect's rays per point, from a dark shade of the effect's
+// colour (the fewest) through the colour to a whitened one (the most); black where the
+// effect has no points. Combined map: the total rays per pixel (all kinds) on the same
+// kind of scale, in grey, tinted with the palette above where adaptive methods refined
+// (uniform methods spend the same everywhere, so they show through the grey level only).
+
+enum class HeatmapScale { kLinear, kLog, kAuto };
+std::optional<HeatmapScale> ParseHeatmapScale(std::string_view name);  // linear, log, auto
+std::string_view HeatmapScaleName(HeatmapScale scale);
+
+// auto picks log when the largest count is at least this many times the smallest.
+inline constexpr double kAutoLogRatio = 10;
+// The range of counts from `low` to `high` (> 0) on `scale`.
+HeatRange ChooseHeatRange(HeatmapScale scale, double low, double high);
+
+// The display colour at t in [0, 1] of an effect's ramp: its luminance grows with t.
+Rgb HeatRamp(const Rgb& colour, float t);
+
+struct ReadableHeatmap {
+  Image image;      // the map with its legend below
+  HeatRange range;  // what the colours mean
+};
+// The range the map of `effect` uses; nothing when the effect has no points anywhere.
+std::optional<HeatRange> EffectHeatRange(const Film& film, Effect effect, HeatmapScale scale);
+ReadableHeatmap ReadableEffectHeatmap(const Film& film, Effect effect, HeatmapScale scale,
+                                      bool overlay);
+ReadableHeatmap ReadableCombinedHeatmap(const Film& film, const RenderSettings& settings,
+                                        HeatmapScale scale);
 
 }  // namespace adaptrace

@@ -9,9 +9,10 @@ namespace adaptrace {
 
 namespace {
 
-// The paper's kind of scene: a floor and a back wall, a mirror sphere, a diffuse and a
-// shiny sphere and a box-ish quad, lit by one square area light from above.
-SceneDescription DefaultScene() {
+// The paper's kind of scene: a floor and a back wall, a mirror sphere, a shiny red sphere
+// and a green card, lit by one square area light from above; every effect off. The first
+// default scene, kept as the base of builtin:bigmesh (whose benchmarks it keeps).
+SceneDescription ClassicScene() {
   SceneDescription scene;
   scene.name = "builtin:default";
   scene.camera.eye = {0, 2.2f, 7.5f};
@@ -41,6 +42,25 @@ SceneDescription DefaultScene() {
 
   // Square light facing down (edge_u x edge_v points to -y).
   scene.quad_lights.push_back({{-0.75f, 4.5f, -0.25f}, {1.5f, 0, 0}, {0, 0, 1.5f}, {14, 14, 13}});
+  return scene;
+}
+
+// What `adaptrace render` shows with no arguments: the classic scene with the mirror made
+// glossy and the red sphere moving, rendered with the paper's adaptive methods: TUM
+// antialiasing, TPM soft shadows, adaptive glossy reflection, and motion blur over jittered
+// times (adaptive motion blur cannot be combined with TUM). Its heatmaps show where each
+// method spent its rays: edges, penumbrae, the glossy sphere's highlights, the blur.
+SceneDescription DefaultScene() {
+  SceneDescription scene = ClassicScene();
+  Material& metal = scene.materials[3];  // the mirror, blurred a little
+  metal.reflective = {0.8f, 0.8f, 0.8f};
+  metal.roughness = 0.15f;
+  scene.spheres[1].velocity = {0.5f, 0, 0};  // the red sphere, over the shutter [0, 1]
+  // About 2.5 s of CPU at 640 x 480 (docs/cli.md): 1.3 s on two cores.
+  scene.render.aa = {Method::kTum, 64, 0.05f};
+  scene.render.shadows = {Method::kTpm, 64, 0.01f};
+  scene.render.glossy = {Method::kAdaptive, 32, 0.05f};
+  scene.render.motion = {Method::kJittered, 8, 0.01f};
   return scene;
 }
 
@@ -87,9 +107,9 @@ TriangleMesh BumpySphere(Vec3 centre, float radius, int rings, int material) {
   return mesh;
 }
 
-// The default scene with its diffuse sphere replaced by a million-triangle mesh.
+// The classic default scene with its red sphere replaced by a million-triangle mesh.
 SceneDescription BigMeshScene() {
-  SceneDescription scene = DefaultScene();
+  SceneDescription scene = ClassicScene();
   scene.name = "builtin:bigmesh";
   const Sphere replaced = scene.spheres.back();
   scene.spheres.pop_back();
@@ -103,8 +123,11 @@ const Registry& Scenes() {
   static const Registry registry = [] {
     Registry r = {
         {"default",
-         {"spheres (one mirror) and a card on a floor under a square area light", DefaultScene}},
-        {"bigmesh", {"the default scene with a 1M-triangle bumpy sphere mesh", BigMeshScene}},
+         {"a glossy and a moving sphere and a card under an area light, adaptively sampled",
+          DefaultScene}},
+        {"bigmesh",
+         {"spheres (one mirror) and a card, the red sphere a 1M-triangle mesh; effects off",
+          BigMeshScene}},
     };
     for (const PaperFigure& figure : PaperFigures()) r[figure.name] = {figure.summary, figure.make};
     return r;

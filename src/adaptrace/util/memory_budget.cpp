@@ -52,26 +52,6 @@ double SceneDescriptionBytes(const SceneDescription& scene) {
   return bytes;
 }
 
-std::optional<uint64_t> ParseByteCount(std::string_view text) {
-  uint64_t value = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end == text.data()) return std::nullopt;
-  std::string_view suffix(end, text.data() + text.size() - end);
-  int shift = 0;
-  if (suffix == "K" || suffix == "k")
-    shift = 10;
-  else if (suffix == "M")
-    shift = 20;
-  else if (suffix == "G")
-    shift = 30;
-  else if (suffix == "T")
-    shift = 40;
-  else if (!suffix.empty())
-    return std::nullopt;
-  if (shift && value > (~uint64_t{0} >> shift)) return std::nullopt;
-  return value << shift;
-}
-
 }  // namespace
 
 void MemoryEstimate::Add(std::string what, double bytes) {
@@ -156,6 +136,26 @@ MemoryEstimate EstimateComparison(const SceneDescription& scene, const RenderSet
   return estimate;
 }
 
+std::optional<uint64_t> ParseByteCount(std::string_view text) {
+  uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end == text.data()) return std::nullopt;
+  std::string_view suffix(end, text.data() + text.size() - end);
+  int shift = 0;
+  if (suffix == "K" || suffix == "k")
+    shift = 10;
+  else if (suffix == "M")
+    shift = 20;
+  else if (suffix == "G")
+    shift = 30;
+  else if (suffix == "T")
+    shift = 40;
+  else if (!suffix.empty())
+    return std::nullopt;
+  if (shift && value > (~uint64_t{0} >> shift)) return std::nullopt;
+  return value << shift;
+}
+
 std::optional<uint64_t> ParseMemAvailable(std::string_view meminfo) {
   constexpr std::string_view kKey = "MemAvailable:";
   const size_t at = meminfo.find(kKey);
@@ -168,31 +168,60 @@ std::optional<uint64_t> ParseMemAvailable(std::string_view meminfo) {
   return kib * 1024;
 }
 
-uint64_t AvailableMemory() {
+namespace {
+std::optional<uint64_t> command_line_limit;  // set once by the command, before any work
+}  // namespace
+
+void SetMemoryLimit(std::optional<uint64_t> bytes) { command_line_limit = bytes; }
+
+MemoryBudget DefaultMemoryBudget(std::string_view meminfo, uint64_t physical_bytes) {
+  const auto share = [](uint64_t bytes) {
+    return static_cast<uint64_t>(static_cast<double>(bytes) * kDefaultMemoryShare);
+  };
+  if (const std::optional<uint64_t> available = ParseMemAvailable(meminfo))
+    return {share(*available),
+            fmt::format("half of MemAvailable {}", FormatBytes(static_cast<double>(*available)))};
+  if (physical_bytes > 0)
+    return {share(physical_bytes), fmt::format("half of the physical memory {}",
+                                               FormatBytes(static_cast<double>(physical_bytes)))};
+  return {~uint64_t{0}, "unknown memory size: no limit"};
+}
+
+MemoryBudget CurrentMemoryBudget() {
+  if (command_line_limit) return {*command_line_limit, "--memory-limit"};
   if (const char* limit = std::getenv("ADAPTRACE_MEMORY_LIMIT"); limit && *limit) {
     const std::optional<uint64_t> bytes = ParseByteCount(limit);
     if (!bytes)
       throw InputError(fmt::format(
           "ADAPTRACE_MEMORY_LIMIT: expected a byte count such as 2G, 512M or 1000000, got \"{}\"",
           limit));
-    return *bytes;
+    return {*bytes, "ADAPTRACE_MEMORY_LIMIT"};
   }
-  if (std::ifstream meminfo("/proc/meminfo"); meminfo) {
+  std::string meminfo;
+  if (std::ifstream file("/proc/meminfo"); file) {
     std::stringstream text;
-    text << meminfo.rdbuf();
-    if (const std::optional<uint64_t> bytes = ParseMemAvailable(text.str())) return *bytes;
+    text << file.rdbuf();
+    meminfo = text.str();
   }
   const long pages = sysconf(_SC_PHYS_PAGES), page_size = sysconf(_SC_PAGE_SIZE);
-  if (pages > 0 && page_size > 0) return static_cast<uint64_t>(pages) * page_size;
-  return ~uint64_t{0};  // unknown: do not refuse
+  const uint64_t physical =
+      pages > 0 && page_size > 0 ? static_cast<uint64_t>(pages) * page_size : 0;
+  static_assert(kDefaultMemoryShare == 0.5, "the source texts say half");
+  return DefaultMemoryBudget(meminfo, physical);
 }
 
-void CheckMemory(const MemoryEstimate& estimate, const std::string& what, uint64_t available) {
-  if (estimate.Total() <= static_cast<double>(available)) return;
-  throw InputError(SourceLocation{what},
-                   fmt::format("not enough memory: this needs about {}, but only {} are available "
-                               "(MemAvailable, or ADAPTRACE_MEMORY_LIMIT); nothing was written",
-                               estimate.Describe(), FormatBytes(static_cast<double>(available))));
+uint64_t AvailableMemory() { return CurrentMemoryBudget().bytes; }
+
+void CheckMemory(const MemoryEstimate& estimate, const std::string& what,
+                 const MemoryBudget& budget) {
+  if (estimate.Total() <= static_cast<double>(budget.bytes)) return;
+  throw InputError(
+      SourceLocation{what},
+      fmt::format("not enough memory: this needs about {}, but the memory budget is {} ({}); "
+                  "nothing was written. To allow more, give render --memory-limit SIZE or set "
+                  "ADAPTRACE_MEMORY_LIMIT=SIZE (e.g. 8G)",
+                  estimate.Describe(), FormatBytes(static_cast<double>(budget.bytes)),
+                  budget.source));
 }
 
 }  // namespace adaptrace

@@ -65,15 +65,37 @@ MemoryEstimate EstimateComparison(const SceneDescription& scene, const RenderSet
 // MemAvailable of /proc/meminfo, in bytes, or nothing when the text has none.
 std::optional<uint64_t> ParseMemAvailable(std::string_view meminfo);
 
-// What this process may still allocate: ADAPTRACE_MEMORY_LIMIT (bytes, or with a K, M, G
-// suffix) when set, else MemAvailable from /proc/meminfo, else the physical memory
-// (sysconf). Throws InputError for an unreadable ADAPTRACE_MEMORY_LIMIT.
+// "2G", "512M", "64K", "1000000" (bytes; K, M, G, T are powers of 1024), or nothing.
+std::optional<uint64_t> ParseByteCount(std::string_view text);
+
+// What a command may plan to allocate, and where that number came from (for messages).
+struct MemoryBudget {
+  uint64_t bytes = 0;
+  std::string source;  // "--memory-limit", "ADAPTRACE_MEMORY_LIMIT", "half of MemAvailable ..."
+};
+
+// Without a limit a command may plan for this share of MemAvailable: the machine may be
+// shared, and the estimates do not count what the rest of the process and the system use.
+inline constexpr double kDefaultMemoryShare = 0.5;
+
+// The budget without a limit: kDefaultMemoryShare of MemAvailable in `meminfo` (the text
+// of /proc/meminfo), else of `physical_bytes` (0 = unknown: no limit).
+MemoryBudget DefaultMemoryBudget(std::string_view meminfo, uint64_t physical_bytes);
+
+// The budget now: the --memory-limit given to SetMemoryLimit, else ADAPTRACE_MEMORY_LIMIT
+// (bytes, or with a K, M, G, T suffix), else DefaultMemoryBudget of this machine. Throws
+// InputError for an unreadable ADAPTRACE_MEMORY_LIMIT.
+MemoryBudget CurrentMemoryBudget();
+// CurrentMemoryBudget().bytes.
 uint64_t AvailableMemory();
+// Sets (or with nothing, clears) the command line's limit, which wins over the environment.
+void SetMemoryLimit(std::optional<uint64_t> bytes);
 
 // Throws InputError "`what`: error: not enough memory: this needs about X GiB (breakdown),
-// but only Y GiB are available ..." when the estimate exceeds `available`.
+// but the memory budget is Y GiB (its source); ... --memory-limit ... ADAPTRACE_MEMORY_LIMIT"
+// when the estimate exceeds the budget.
 void CheckMemory(const MemoryEstimate& estimate, const std::string& what,
-                 uint64_t available = AvailableMemory());
+                 const MemoryBudget& budget = CurrentMemoryBudget());
 
 // "1.5 GiB", "320.0 MiB", "12.0 KiB"
 std::string FormatBytes(double bytes);
