@@ -44,8 +44,11 @@ std::filesystem::path Resolved(const std::string& path) {
 }
 
 bool SameFile(const std::string& a, const std::string& b) {
+  std::error_code error;
+  // A character device (/dev/null) takes any number of writes: no clash.
+  if (std::filesystem::is_character_file(Resolved(a), error)) return false;
   if (Resolved(a) == Resolved(b)) return true;
-  std::error_code error;  // hard links: two names, one file
+  // Hard links: two names, one file.
   return std::filesystem::exists(a, error) && std::filesystem::exists(b, error) &&
          std::filesystem::equivalent(a, b, error);
 }

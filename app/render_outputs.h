@@ -28,7 +28,8 @@ std::vector<HeatmapFile> PlanHeatmaps(const std::string& heatmap, const std::str
                                       const RenderSettings& settings);
 
 // Throws InputError when two outputs are the same file (the same path once resolved, or
-// two names of one existing file), naming both options.
+// two names of one existing file), naming both options. Character devices such as
+// /dev/null may be named more than once.
 void CheckDistinctOutputs(const std::vector<OutputFile>& outputs);
 
 // "out.png" + "-aa" -> "out-aa.png"
