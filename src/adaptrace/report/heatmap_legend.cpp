@@ -161,7 +161,8 @@ Image WithLegend(const Image& map, const HeatRange& range,
     const int left =
         std::clamp(tick - w / 2, std::min(x0, map.width - w), std::max(0, std::max(x0, x1 - w)));
     for (const Label& other : placed)
-      if (left < other.right + 3 * cell && left + w + 3 * cell > other.left) return;
+      // Two and a half glyphs of room between labels, so that "4" and "5" never read "45".
+      if (left < other.right + 10 * cell && left + w + 10 * cell > other.left) return;
     placed.push_back({left, left + w});
     Fill(out, std::clamp(tick - cell / 2, 0, map.width - cell), bar_top + 4 * cell,
          std::clamp(tick - cell / 2, 0, map.width - cell) + cell, bar_top + 5 * cell, ink);
