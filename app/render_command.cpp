@@ -296,10 +296,13 @@ Command AddRenderCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   render->add_option("--seed", args->seed, "Random seed, 0 to 2^64 - 1: same seed, same image")
+      ->type_name("UINT64")
       ->capture_default_str();
-  render->add_option("--memory-limit", args->memory_limit,
-                     "Memory budget, e.g. 8G (default: half of MemAvailable, or "
-                     "ADAPTRACE_MEMORY_LIMIT)");
+  render
+      ->add_option("--memory-limit", args->memory_limit,
+                   "Memory budget, e.g. 8G (default: half of MemAvailable, or "
+                   "ADAPTRACE_MEMORY_LIMIT)")
+      ->type_name("SIZE");
   render->add_flag("--frame", args->frame,
                    "Move the camera (same direction) so the scene's bounds fill the view");
   render->add_option("--tile-size", args->tile_size, "Tile side in pixels")
