@@ -1,151 +1,23 @@
 #pragma once
-// The refinement rules that the paper's adaptive methods share, independent of what is
-// being sampled (pixel, light, lobe, shutter). Each method is a test plus one of these:
+// The paper's adaptive methods, each a test plus a refinement rule over a domain
+// (domain.h), knowing no physics and no ray tracer:
 //
-//   full N             FUM, FPM, adaptive motion blur: the test decides, then N samples
-//   doubling           TUM, TPM, adaptive glossy: 4, 8, 16, ... until the mean moves < eps
-//   quadrant recursion SQM: split the quadrants that differ from their mean by > eps
+//   method           domain   test                                refinement
+//   FUM              pixel    centre vs mean of 4 random          full N        pixel_methods.h
+//   TUM              pixel    centre vs mean of 4 random          doubling      pixel_methods.h
+//   SQM              pixel,   each quadrant vs the four's mean    quadrant      sqm.h
+//                    light                                        recursion
+//   FPM              light    4 corners: all lit / all blocked    full N        penumbra_methods.h
+//   TPM              light    4 corners: all lit / all blocked    doubling      penumbra_methods.h
+//   adaptive glossy  lobe     any of 4 samples vs their mean      doubling      adaptive_glossy.h
+//   adaptive motion  shutter  any two of 5 shutter times          full N        adaptive_motion.h
 //
-// Colours are compared by ColourDifference: the largest per-channel absolute difference in
-// linear RGB.
+// The shared tests and rules are in refinement.h. This header includes them all.
 
-#include <adaptrace/util/random.h>
-#include <adaptrace/util/vecmath.h>
-
-#include <algorithm>
-#include <array>
-#include <cmath>
-
-namespace adaptrace {
-
-inline float ColourDifference(const Rgb& a, const Rgb& b) {
-  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
-}
-
-// Whether any of `colours` differs from their mean by more than eps.
-template <size_t N>
-bool AnyDiffersFromMean(const std::array<Rgb, N>& colours, float eps) {
-  Rgb mean(0.0f);
-  for (const Rgb& c : colours) mean += c;
-  mean /= static_cast<float>(N);
-  for (const Rgb& c : colours)
-    if (ColourDifference(c, mean) > eps) return true;
-  return false;
-}
-
-// Doubling refinement. `count` samples are already drawn and `mean()` is their estimate;
-// `draw(begin, end)` draws samples [begin, end). Doubles the count until the estimate moves
-// by less than eps from the previous one, or `max` samples are reached. Returns the count.
-template <class Draw, class Mean>
-int RefineByDoubling(int count, int max, float eps, Draw&& draw, Mean&& mean) {
-  auto previous = mean();
-  while (count < max) {
-    const int next = std::min(2 * count, max);
-    draw(count, next);
-    count = next;
-    const auto current = mean();
-    if (ColourDifference(current, previous) < eps) break;
-    previous = current;
-  }
-  return count;
-}
-
-// A square of the unit domain.
-struct DomainSquare {
-  Vec2 origin{0, 0};
-  float size = 1;
-  DomainSquare Quadrant(int q) const {
-    const float half = 0.5f * size;
-    return {
-        {origin.x + half * static_cast<float>(q & 1), origin.y + half * static_cast<float>(q >> 1)},
-        half};
-  }
-  int QuadrantOf(Vec2 p) const {
-    const float half = 0.5f * size;
-    return (p.x >= origin.x + half ? 1 : 0) + (p.y >= origin.y + half ? 2 : 0);
-  }
-  Vec2 Point(Vec2 u) const { return {origin.x + size * u.x, origin.y + size * u.y}; }
-};
-
-struct SqmSettings {
-  int depth = 3;       // recursion levels below the first four samples
-  bool reuse = false;  // reuse the parent sample in the subquadrant that holds it
-  float eps = 0.05f;
-};
-
-struct SqmResult {
-  int samples = 0;  // samples drawn (= rays for one ray per sample)
-  bool refined = false;
-};
-
-// Samples drawn by a full SQM recursion to `depth`: 4 + 16 + ... + 4^(depth+1) when the
-// parent's samples are discarded (the paper: 340 at depth 3), 4 + 12 + ... when reused
-// (256 at depth 3).
-constexpr int SqmMaxSamples(int depth, bool reuse) {
-  int total = 4, level = 4;
-  for (int d = 1; d <= depth; ++d) {
-    level *= 4;
-    total += reuse ? level - level / 4 : level;
-  }
-  return total;
-}
-
-// The stratified quadrant method over the unit square. Domain provides:
-//   using Value = ...;                         a sample's result (a colour, light sums, ...)
-//   Value Sample(uint64_t node, Vec2 point);   one sample at `point` (in [0,1)^2)
-//   Rgb Colour(const Value&);                  what the test compares
-//   Value Average(const std::array<Value, 4>&) the four quadrants' equal-area mean
-// `random` places node k's sample uniformly in its square (node ids: the four top
-// quadrants are 1..4, the children of node k are 4k+1..4k+4).
-template <class Domain>
-class StratifiedQuadrants {
- public:
-  using Value = typename Domain::Value;
-
-  StratifiedQuadrants(Domain& domain, const SqmSettings& settings, const RandomStream& random)
-      : domain_(domain), settings_(settings), random_(random) {}
-
-  Value Estimate(SqmResult* result) {
-    result_ = result;
-    return Level(DomainSquare{}, 0, 0, nullptr, nullptr);
-  }
-
- private:
-  // The four quadrants of node `node` (square `square`) at `level`; `inherited` is the
-  // parent's sample (point and value) when it is to be reused.
-  Value Level(const DomainSquare& square, uint64_t node, int level, const Vec2* inherited_point,
-              const Value* inherited_value) {
-    std::array<Value, 4> values;
-    std::array<Vec2, 4> points;
-    const int reused = inherited_point ? square.QuadrantOf(*inherited_point) : -1;
-    for (int q = 0; q < 4; ++q) {
-      const uint64_t child = 4 * node + 1 + q;
-      if (q == reused) {
-        points[q] = *inherited_point;
-        values[q] = *inherited_value;
-        continue;
-      }
-      points[q] = square.Quadrant(q).Point(random_.Uniform2D(child));
-      values[q] = domain_.Sample(child, points[q]);
-      ++result_->samples;
-    }
-    if (level >= settings_.depth) return Domain::Average(values);
-    const Rgb mean = domain_.Colour(Domain::Average(values));
-    std::array<Value, 4> refined = values;
-    for (int q = 0; q < 4; ++q) {
-      if (ColourDifference(domain_.Colour(values[q]), mean) <= settings_.eps) continue;
-      result_->refined = true;
-      refined[q] =
-          Level(square.Quadrant(q), 4 * node + 1 + q, level + 1,
-                settings_.reuse ? &points[q] : nullptr, settings_.reuse ? &values[q] : nullptr);
-    }
-    return Domain::Average(refined);
-  }
-
-  Domain& domain_;
-  SqmSettings settings_;
-  RandomStream random_;
-  SqmResult* result_ = nullptr;
-};
-
-}  // namespace adaptrace
+#include <adaptrace/adaptive/adaptive_glossy.h>
+#include <adaptrace/adaptive/adaptive_motion.h>
+#include <adaptrace/adaptive/domain.h>
+#include <adaptrace/adaptive/penumbra_methods.h>
+#include <adaptrace/adaptive/pixel_methods.h>
+#include <adaptrace/adaptive/refinement.h>
+#include <adaptrace/adaptive/sqm.h>

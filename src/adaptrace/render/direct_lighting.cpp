@@ -441,62 +441,69 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
 DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp,
                                                              const RandomStream& random,
                                                              PixelCounts& counts) const {
-  const QuadLight& light = scene_.description().quad_lights[index];
-  // A corner below the point's horizon is hidden by the surface itself (the exact irradiance
-  // already leaves that part of the light out), not by an occluder: only the corners above
-  // the horizon are tested. QuadLightReaches guarantees there is one.
-  // The corners' rays go as one packet.
-  constexpr int kLanes = RayPacket::kSize;
-  alignas(32) float cx[kLanes] = {}, cy[kLanes] = {}, cz[kLanes] = {};
-  bool tested[kLanes] = {}, visible[kLanes];
-  int corner = 0, corners_tested = 0, corners_visible = 0;
-  for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}}) {
-    const Vec3 c = QuadLightPoint(light, st.x, st.y);
-    cx[corner] = c.x, cy[corner] = c.y, cz[corner] = c.z;
-    tested[corner] = Dot(sp.normal, c - sp.point) > 0;
-    corners_tested += tested[corner++];
-  }
-  for (int j = corner; j < kLanes; ++j) cx[j] = cx[0], cy[j] = cy[0], cz[j] = cz[0];
-  if (corners_tested > 0) {
-    VisibleTargets(scene_.accelerator(), sp.origin, sp.time, cx, cy, cz, nullptr, tested, counts,
-                   visible);
-    for (int j = 0; j < corner; ++j) corners_visible += visible[j];
-  }
-  const int n = shadows_.rays;
-  LightEstimate estimate;
-  if (corners_tested > 0 && corners_visible == 0) {
-    estimate.umbra = true;
-    return estimate;
-  }
-  if (corners_tested > 0 && corners_visible == corners_tested) {  // fully lit: no more rays
+  // The light as FPM and TPM's domain (adaptive/penumbra_methods.h): sample k is sample k of
+  // the uniform pattern, the estimate its sums.
+  struct PenumbraLight {
+    const DirectLighting& lighting;
+    int index;
+    const ShadingPoint& sp;
+    const RandomStream& random;
+    PixelCounts& counts;
+    LightSampleSums sums;
+
+    void Draw(int begin, int end) {
+      lighting.AddUniformSamples(index, sp, random, begin, end, false, sums, counts);
+    }
+    Rgb Estimate() const { return lighting.QuadLightRadiance(index, sp, sums); }
     // Diffuse-only: the visible fraction is exactly 1, as uniform sampling finds it when no
     // ray is blocked, so skip the samples. A specular lobe needs them (without rays).
-    if (HasSpecularLobe(*sp.material))
-      AddUniformSamples(index, sp, random, 0, n, true, estimate.sums, counts);
-    else
-      estimate.sums = {1, 1, Rgb(0.0f), 1};
-    return estimate;
-  }
-  estimate.refined = true;
-  if (shadows_.method == Method::kFpm) {
-    AddUniformSamples(index, sp, random, 0, n, false, estimate.sums, counts);
-    return estimate;
-  }
-  const int first = std::min(4, n);
-  AddUniformSamples(index, sp, random, 0, first, false, estimate.sums, counts);
-  RefineByDoubling(
-      first, n, shadows_.eps,
-      [&](int begin, int end) {
-        AddUniformSamples(index, sp, random, begin, end, false, estimate.sums, counts);
-      },
-      [&] { return QuadLightRadiance(index, sp, estimate.sums); });
+    void AssumeLit(int n) {
+      if (HasSpecularLobe(*sp.material))
+        lighting.AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+      else
+        sums = {1, 1, Rgb(0.0f), 1};
+    }
+    // A corner below the point's horizon is hidden by the surface itself (the exact
+    // irradiance already leaves that part of the light out), not by an occluder: only the
+    // corners above the horizon are tested. QuadLightReaches guarantees there is one.
+    // The corners' rays go as one packet.
+    CornerTest Corners() {
+      const QuadLight& light = lighting.scene_.description().quad_lights[index];
+      constexpr int kLanes = RayPacket::kSize;
+      alignas(32) float cx[kLanes] = {}, cy[kLanes] = {}, cz[kLanes] = {};
+      bool tested[kLanes] = {}, visible[kLanes];
+      int corner = 0;
+      CornerTest test;
+      for (const Vec2 st : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}, Vec2{1, 1}}) {
+        const Vec3 c = QuadLightPoint(light, st.x, st.y);
+        cx[corner] = c.x, cy[corner] = c.y, cz[corner] = c.z;
+        tested[corner] = Dot(sp.normal, c - sp.point) > 0;
+        test.tested += tested[corner++];
+      }
+      for (int j = corner; j < kLanes; ++j) cx[j] = cx[0], cy[j] = cy[0], cz[j] = cz[0];
+      if (test.tested > 0) {
+        VisibleTargets(lighting.scene_.accelerator(), sp.origin, sp.time, cx, cy, cz, nullptr,
+                       tested, counts, visible);
+        for (int j = 0; j < corner; ++j) test.visible += visible[j];
+      }
+      return test;
+    }
+  } domain{*this, index, sp, random, counts, {}};
+  const PenumbraResult result = shadows_.method == Method::kFpm
+                                    ? Fpm(domain, shadows_.rays)
+                                    : Tpm(domain, shadows_.rays, shadows_.eps);
+  LightEstimate estimate;
+  estimate.sums = domain.sums;
+  estimate.umbra = result.region == PenumbraRegion::kUmbra;
+  estimate.refined = result.refined();
   return estimate;
 }
 
 DirectLighting::LightEstimate DirectLighting::QuadrantMethod(int index, const ShadingPoint& sp,
                                                              const RandomStream& random,
                                                              PixelCounts& counts) const {
-  struct LightDomain {
+  // The light as SQM's domain (adaptive/sqm.h): a sample at light parameters (s, t).
+  struct QuadrantLight {
     using Value = LightSampleSums;
     const DirectLighting& lighting;
     int index;
@@ -519,7 +526,7 @@ DirectLighting::LightEstimate DirectLighting::QuadrantMethod(int index, const Sh
   const SqmSettings sqm{shadows_.sqm_depth, shadows_.sqm_reuse, shadows_.eps};
   SqmResult result;
   LightEstimate estimate;
-  estimate.sums = StratifiedQuadrants<LightDomain>(domain, sqm, random).Estimate(&result);
+  estimate.sums = Sqm(domain, sqm, random, &result);
   estimate.refined = result.refined;
   return estimate;
 }

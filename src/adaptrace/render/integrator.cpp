@@ -464,34 +464,41 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
 
   const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   const EffectSettings& glossy = settings_.glossy;
-  Rgb sum(0.0f);
-  int drawn = 0;
-  const auto draw = [&](int begin, int end) {
-    for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
-      const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
-      Rgb colours[kMaxSortedLobeSamples];
-      trace(k0, k1, colours);
-      for (int k = k0; k < k1; ++k) sum += colours[k - k0];
+  // The lobe as adaptive glossy's domain (adaptive/adaptive_glossy.h): sample k is glossy
+  // ray k, the estimate their mean; drawn at most kMaxSortedLobeSamples at a time.
+  struct Lobe {
+    const decltype(trace)& trace_rays;
+    Rgb sum{0.0f};
+    int drawn = 0;
+    void Draw(int begin, int end) {
+      for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
+        const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
+        Rgb colours[kMaxSortedLobeSamples];
+        trace_rays(k0, k1, colours);
+        for (int k = k0; k < k1; ++k) sum += colours[k - k0];
+      }
+      drawn = end;
     }
-    drawn = end;
-  };
-  bool refined = false;
-  if (glossy.method == Method::kAdaptive && glossy.rays > 4) {
-    // The paper's adaptive glossiness: 4 test rays; if any differs from their mean by more
-    // than eps, doubling (8, 16, ...) until the mean moves by less than eps.
-    std::array<Rgb, 4> test;
-    trace(0, 4, test.data());
-    for (int k = 0; k < 4; ++k) sum += test[k];
-    drawn = 4;
-    refined = AnyDiffersFromMean(test, glossy.eps);
-    if (refined)
-      RefineByDoubling(4, glossy.rays, glossy.eps, draw,
-                       [&] { return sum / static_cast<float>(drawn); });
+    std::array<Rgb, 4> Probe() {
+      std::array<Rgb, 4> test;
+      trace_rays(0, 4, test.data());
+      for (int k = 0; k < 4; ++k) sum += test[k];
+      drawn = 4;
+      return test;
+    }
+    Rgb Sum() const { return sum; }
+    Rgb Estimate() const { return sum / static_cast<float>(drawn); }
+  } lobe_domain{trace};
+  Refinement refinement;
+  if (glossy.method == Method::kAdaptive) {
+    refinement = AdaptiveGlossy(lobe_domain, glossy.rays, glossy.eps);
   } else {
-    draw(0, glossy.rays);
+    lobe_domain.Draw(0, glossy.rays);
+    refinement.samples = glossy.rays;
   }
-  counts.effect(Effect::kGlossy).AddPoint(static_cast<uint32_t>(drawn), refined);
-  return m.reflective * sum / static_cast<float>(drawn);
+  counts.effect(Effect::kGlossy)
+      .AddPoint(static_cast<uint32_t>(refinement.samples), refinement.refined);
+  return m.reflective * lobe_domain.sum / static_cast<float>(refinement.samples);
 }
 
 Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,

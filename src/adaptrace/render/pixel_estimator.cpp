@@ -1,4 +1,6 @@
-#include <adaptrace/adaptive/adaptive.h>
+#include <adaptrace/adaptive/adaptive_motion.h>
+#include <adaptrace/adaptive/pixel_methods.h>
+#include <adaptrace/adaptive/sqm.h>
 #include <adaptrace/render/pixel_estimator.h>
 #include <adaptrace/render/sample_streams.h>
 #include <adaptrace/util/effect_timer.h>
@@ -35,15 +37,14 @@ Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
   const PixelStreams pixel = sampler_.Streams(PixelStream(seed_, x, y));
   switch (settings_.aa.method) {
     case Method::kFum:
-      return Fum(x, y, pixel, counts, false);
     case Method::kTum:
-      return Fum(x, y, pixel, counts, true);
+      return CentreTested(x, y, pixel, counts, settings_.aa.method);
     case Method::kSqm:
-      return Sqm(x, y, pixel, counts);
+      return Quadrants(x, y, pixel, counts);
     default:
       break;
   }
-  if (settings_.motion.method == Method::kAdaptive) return AdaptiveMotion(x, y, pixel, counts);
+  if (settings_.motion.method == Method::kAdaptive) return MotionTested(x, y, pixel, counts);
   const int n = sampler_.samples_per_pixel();
   const Rgb sum = UniformSum(x, y, pixel, 0, n, counts);
   CountPixel(counts, static_cast<uint32_t>(n), false);
@@ -91,46 +92,77 @@ Rgb PixelEstimator::UniformSum(int x, int y, const PixelStreams& pixel, int begi
   return sum;
 }
 
-// FUM and TUM: the 4 random test rays are samples 0..3 of the uniform pattern, so a
-// refined pixel continues the sequence the uniform method would shoot.
-Rgb PixelEstimator::Fum(int x, int y, const PixelStreams& pixel, PixelCounts& counts,
-                        bool thresholded) const {
-  const int max = settings_.aa.rays;
-  CameraSample samples[5];
-  uint64_t ids[5];
-  samples[0] = sampler_.SampleAt(x, y, 0, pixel, {0.5f, 0.5f});
-  ids[0] = kCentrePath;
-  for (int j = 0; j < 4; ++j) {
-    samples[j + 1] = sampler_.Sample(x, y, j, pixel);
-    ids[j + 1] = streams::kPath + j;
+// The pixel as the adaptive methods' domain (adaptive/domain.h): sample j is camera sample
+// j of the uniform pattern on path stream kPath + j; the running estimate is their mean.
+// FUM and TUM's 4 random test rays are samples 0..3, so a refined pixel continues the
+// sequence the uniform method would shoot.
+class PixelEstimator::PixelDomain {
+ public:
+  PixelDomain(const PixelEstimator& estimator, int x, int y, const PixelStreams& pixel,
+              PixelCounts& counts)
+      : estimator_(estimator), x_(x), y_(y), pixel_(pixel), counts_(counts) {}
+
+  void Draw(int begin, int end) {
+    sum_ += estimator_.UniformSum(x_, y_, pixel_, begin, end, counts_);
+    drawn_ = end;
   }
-  Rgb test[5];
-  Trace(samples, ids, 5, pixel, counts, test);
-  const Rgb& centre = test[0];
-  Rgb sum = test[1] + test[2] + test[3] + test[4];
-  if (max <= 4 || ColourDifference(sum / 4.0f, centre) <= settings_.aa.eps) {
-    CountPixel(counts, 5, false);
-    return (centre + sum) / 5.0f;
+  Rgb Estimate() const { return sum_ / static_cast<float>(drawn_); }
+  Rgb Sum() const { return sum_; }
+
+  // The centre (on its own path stream) and samples 0..3, as one packet.
+  Rgb ProbeCentre() {
+    CameraSample samples[5];
+    uint64_t ids[5];
+    samples[0] = estimator_.sampler_.SampleAt(x_, y_, 0, pixel_, {0.5f, 0.5f});
+    ids[0] = kCentrePath;
+    for (int j = 0; j < 4; ++j) {
+      samples[j + 1] = estimator_.sampler_.Sample(x_, y_, j, pixel_);
+      ids[j + 1] = streams::kPath + j;
+    }
+    Rgb test[5];
+    estimator_.Trace(samples, ids, 5, pixel_, counts_, test);
+    sum_ = test[1] + test[2] + test[3] + test[4];
+    drawn_ = 4;
+    return test[0];
   }
-  int drawn = 4;
-  const auto draw = [&](int begin, int end) {
-    sum += UniformSum(x, y, pixel, begin, end, counts);
-    drawn = end;  // the mean below divides by the samples drawn so far
-  };
-  if (thresholded) {
-    drawn = RefineByDoubling(4, max, settings_.aa.eps, draw,
-                             [&] { return sum / static_cast<float>(drawn); });
-  } else {
-    draw(4, max);
-    drawn = max;
+
+  // Samples 0..4 of the pattern at the given shutter times, on the motion test's path
+  // streams, as one packet.
+  std::array<Rgb, 5> AtTimes(const std::array<float, 5>& times) {
+    CameraSample samples[5];
+    uint64_t ids[5];
+    for (int i = 0; i < 5; ++i) {
+      samples[i] = estimator_.sampler_.Sample(x_, y_, i, pixel_);
+      samples[i].time = times[i];
+      ids[i] = kMotionTestPath + i;
+    }
+    std::array<Rgb, 5> test;
+    estimator_.Trace(samples, ids, 5, pixel_, counts_, test.data());
+    return test;
   }
-  CountPixel(counts, static_cast<uint32_t>(drawn + 1), true);
-  return sum / static_cast<float>(drawn);
+
+ private:
+  const PixelEstimator& estimator_;
+  int x_, y_;
+  const PixelStreams& pixel_;
+  PixelCounts& counts_;
+  Rgb sum_{0.0f};
+  int drawn_ = 0;
+};
+
+Rgb PixelEstimator::CentreTested(int x, int y, const PixelStreams& pixel, PixelCounts& counts,
+                                 Method method) const {
+  PixelDomain domain(*this, x, y, pixel, counts);
+  const EffectSettings& aa = settings_.aa;
+  const PixelMethodResult result =
+      method == Method::kTum ? Tum(domain, aa.rays, aa.eps) : Fum(domain, aa.rays, aa.eps);
+  CountPixel(counts, static_cast<uint32_t>(result.rays), result.refined);
+  return result.colour;
 }
 
-Rgb PixelEstimator::Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const {
+Rgb PixelEstimator::Quadrants(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const {
   // One camera ray per SQM node; node k's path stream is kPath + k.
-  struct PixelDomain {
+  struct QuadrantPixel {
     using Value = Rgb;
     const PixelEstimator& estimator;
     int x, y;
@@ -149,34 +181,18 @@ Rgb PixelEstimator::Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& co
   } domain{*this, x, y, pixel, counts};
   const SqmSettings sqm{settings_.aa.sqm_depth, settings_.aa.sqm_reuse, settings_.aa.eps};
   SqmResult result;
-  const Rgb colour = StratifiedQuadrants<PixelDomain>(domain, sqm, pixel.film).Estimate(&result);
+  const Rgb colour = Sqm(domain, sqm, pixel.film, &result);
   CountPixel(counts, static_cast<uint32_t>(result.samples), result.refined);
   return colour;
 }
 
-Rgb PixelEstimator::AdaptiveMotion(int x, int y, const PixelStreams& pixel,
-                                   PixelCounts& counts) const {
-  CameraSample samples[5];
-  uint64_t ids[5];
-  for (int i = 0; i < 5; ++i) {
-    samples[i] = sampler_.Sample(x, y, i, pixel);
-    samples[i].time = 0.25f * static_cast<float>(i);  // 0, 1/4, 1/2, 3/4, 1 of the shutter
-    ids[i] = kMotionTestPath + i;
-  }
-  Rgb test[5];
-  Trace(samples, ids, 5, pixel, counts, test);
-  bool differ = false;
-  for (int i = 0; i < 5; ++i)
-    for (int k = i + 1; k < 5; ++k)
-      differ |= ColourDifference(test[i], test[k]) > settings_.motion.eps;
-  if (!differ) {
-    CountPixel(counts, 5, false);
-    return (test[0] + test[1] + test[2] + test[3] + test[4]) / 5.0f;
-  }
-  const int n = sampler_.samples_per_pixel();
-  const Rgb sum = UniformSum(x, y, pixel, 0, n, counts);
-  CountPixel(counts, static_cast<uint32_t>(5 + n), true);
-  return sum / static_cast<float>(n);
+Rgb PixelEstimator::MotionTested(int x, int y, const PixelStreams& pixel,
+                                 PixelCounts& counts) const {
+  PixelDomain domain(*this, x, y, pixel, counts);
+  const PixelMethodResult result =
+      AdaptiveMotion(domain, sampler_.samples_per_pixel(), settings_.motion.eps);
+  CountPixel(counts, static_cast<uint32_t>(result.rays), result.refined);
+  return result.colour;
 }
 
 }  // namespace adaptrace

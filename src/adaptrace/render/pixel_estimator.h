@@ -3,16 +3,11 @@
 //
 //   uniform / stratified (aa), uniform / jittered (motion), uniform (dof):
 //       N = max(N_aa, N_motion, N_dof) camera samples, averaged (pixel_sampler.h)
-//   FUM:  centre ray + 4 random rays; if their mean differs from the centre by > eps,
-//         the full N random rays (the 4 test rays are the first 4 of them)
-//   TUM:  the same test, then 8, 16, ... random rays until the mean moves by < eps, or N
-//   SQM:  one random ray per pixel quadrant, recursing into quadrants whose colour differs
-//         from the mean by > eps, to sqm_depth levels (sqm_reuse keeps parent samples)
-//   adaptive motion blur: 5 rays at 0, 1/4, 1/2, 3/4 and 1 of the shutter; if any two
-//         differ by > eps, the full N evenly spread times
-// An unrefined FUM/TUM pixel is the mean of its 5 test rays; an unrefined motion pixel
-// the mean of its 5 test times. Camera rays are traced in packets of 8 where the method
-// knows several at once.
+//   FUM, TUM (adaptive/pixel_methods.h), SQM (adaptive/sqm.h), adaptive motion blur
+//       (adaptive/adaptive_motion.h): the methods of adaptive/, over the pixel as their
+//       domain (PixelDomain: the uniform pattern's camera samples, the centre, the shutter
+//       test times)
+// Camera rays are traced in packets of 8 where the method knows several at once.
 
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/pixel_sampler.h>
@@ -46,9 +41,14 @@ class PixelEstimator {
   // Sum of the pixel sampler's samples [begin, end).
   Rgb UniformSum(int x, int y, const PixelStreams& pixel, int begin, int end,
                  PixelCounts& counts) const;
-  Rgb Fum(int x, int y, const PixelStreams& pixel, PixelCounts& counts, bool thresholded) const;
-  Rgb Sqm(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
-  Rgb AdaptiveMotion(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
+  // The pixel methods of adaptive/ over the pixel's domain: FUM or TUM
+  // (adaptive/pixel_methods.h), SQM (adaptive/sqm.h), adaptive motion
+  // (adaptive/adaptive_motion.h).
+  class PixelDomain;
+  Rgb CentreTested(int x, int y, const PixelStreams& pixel, PixelCounts& counts,
+                   Method method) const;
+  Rgb Quadrants(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
+  Rgb MotionTested(int x, int y, const PixelStreams& pixel, PixelCounts& counts) const;
 
   const Scene& scene_;
   RenderSettings settings_;
