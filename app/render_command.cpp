@@ -163,7 +163,7 @@ void RunRender(const RenderArguments& args) {
   if (!args.heatmap_effect.empty()) {
     if (args.heatmap.empty()) throw InputError("--heatmap-effect needs --heatmap FILE to write to");
     const Effect chosen = *FindEffect(args.heatmap_effect);
-    if (description.render[chosen].method == Method::kOff)
+    if (description.render[chosen].method == Method::kBaseline)
       throw InputError(fmt::format("--heatmap-effect {}: that effect is off in this render",
                                    args.heatmap_effect));
   }

@@ -36,7 +36,8 @@ std::vector<MethodRun> RunsFor(const RenderSettings& base, Effect effect, int ma
     settings[effect].method = method;
     settings[effect].rays = max_rays;
     // The scene's own eps for its effect is the paper's; keep it.
-    runs.push_back({fmt::format("{} {}", name, method == Method::kOff ? 1 : max_rays), settings});
+    runs.push_back(
+        {fmt::format("{} {}", name, method == Method::kBaseline ? 1 : max_rays), settings});
   }
   return runs;
 }

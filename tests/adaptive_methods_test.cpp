@@ -715,7 +715,7 @@ TEST(FlatRegion, EveryPixelSeesAFloorWhoseDiagonalCrossesPixelCentres) {
   SceneDescription d = PenumbraFloorScene();
   d.quads = {{{-20, 0, -20}, {0, 0, 40}, {40, 0, 0}, 0}};  // no occluder; diagonal x = -z
   const Scene scene(d);
-  for (Method method : {Method::kOff, Method::kUniform, Method::kFpm}) {
+  for (Method method : {Method::kBaseline, Method::kUniform, Method::kFpm}) {
     const RenderResult r = RenderWith(scene, ShadowSettings(method, 4), 1);
     int holes = 0;
     for (int y = 0; y < 24; ++y)
@@ -877,7 +877,7 @@ TEST_P(Determinism, BitIdenticalFilmsForAnyThreadCountAndTileSize) {
   ExpectFilmSumsToTotals(reference);
   // The scene exercises the effect, and an adaptive method both refines and does not.
   const auto& counts = reference.counts.effect(c.effect);
-  if (c.method != Method::kOff) {
+  if (c.method != Method::kBaseline) {
     EXPECT_GT(counts.points, 0u);
   }
   if (IsAdaptive(c.method)) {
@@ -947,13 +947,13 @@ TEST(ValidateRenderSettings, RejectsAdaptiveAntialiasingTogetherWithAdaptiveMoti
     EXPECT_NE(message.find(MethodName(Effect::kAa, aa)), std::string::npos) << message;
   }
   // Either one alone is fine, with any method of the other.
-  for (Method aa : {Method::kOff, Method::kUniform, Method::kStratified}) {
+  for (Method aa : {Method::kBaseline, Method::kUniform, Method::kStratified}) {
     RenderSettings settings;
     settings.aa.method = aa;
     settings.motion.method = Method::kAdaptive;
     EXPECT_EQ(MessageOf(settings), "") << MethodName(Effect::kAa, aa);
   }
-  for (Method motion : {Method::kOff, Method::kUniform, Method::kJittered}) {
+  for (Method motion : {Method::kBaseline, Method::kUniform, Method::kJittered}) {
     RenderSettings settings;
     settings.aa.method = Method::kTum;
     settings.motion.method = motion;

@@ -333,9 +333,9 @@ TEST(ComparePlan, CombinationReferenceSamplesThePixelEffect) {
   EXPECT_EQ(plan.reference_base.glossy.rays, kCombinationReferenceInnerRays);
   ASSERT_EQ(plan.runs.size(), 3u);
   EXPECT_EQ(plan.runs[0].caption, "Only adaptive glossiness");
-  EXPECT_EQ(plan.runs[0].run.settings.aa.method, Method::kOff);
+  EXPECT_EQ(plan.runs[0].run.settings.aa.method, Method::kBaseline);
   EXPECT_EQ(plan.runs[1].caption, "Only antialiasing TUM");
-  EXPECT_EQ(plan.runs[1].run.settings.glossy.method, Method::kOff);
+  EXPECT_EQ(plan.runs[1].run.settings.glossy.method, Method::kBaseline);
   EXPECT_EQ(plan.runs[2].run.settings.shadows.rays, 4);
 }
 

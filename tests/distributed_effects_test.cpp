@@ -370,7 +370,7 @@ TEST(UnoccludedQuadLight, LightCutByTheHorizonIsExactEvenWhenNoSampleIsAboveIt) 
                         << " shadow rays";
   }
   // The same with hard shadows: the light's centre (the one sample) is below the horizon.
-  const DirectLighting hard(scene, {Method::kOff, 1});
+  const DirectLighting hard(scene, {Method::kBaseline, 1});
   PixelCounts counts;
   EXPECT_FLOAT_EQ(hard.Estimate(sp, RandomStream(1), counts).x, exact.x)
       << "light centre below the horizon, rest of the light above it";
@@ -816,10 +816,15 @@ INSTANTIATE_TEST_SUITE_P(
                         {Method::kJittered, 16},
                         {Method::kUniform, 8},
                         16},
+        CameraCountCase{"AaLargest",
+                        {Method::kStratified, 9},
+                        {Method::kUniform, 3},
+                        {Method::kBaseline, 1},
+                        9},
         CameraCountCase{
-            "AaLargest", {Method::kStratified, 9}, {Method::kUniform, 3}, {Method::kOff, 1}, 9},
-        CameraCountCase{"DofAlone", {Method::kOff, 1}, {Method::kOff, 1}, {Method::kUniform, 5}, 5},
-        CameraCountCase{"AllOff", {Method::kOff, 1}, {Method::kOff, 1}, {Method::kOff, 1}, 1}),
+            "DofAlone", {Method::kBaseline, 1}, {Method::kBaseline, 1}, {Method::kUniform, 5}, 5},
+        CameraCountCase{
+            "AllOff", {Method::kBaseline, 1}, {Method::kBaseline, 1}, {Method::kBaseline, 1}, 1}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -87,7 +87,7 @@ TEST(EffectTimer, RenderChargesEachEffectThatIsOnAndNestsShadowsInThePixels) {
   RenderSettings settings = description.render;
   settings.aa = {Method::kUniform, 4};
   settings.shadows = {Method::kUniform, 8};
-  settings.glossy.method = Method::kOff;
+  settings.glossy.method = Method::kBaseline;
   for (int threads : {1, 2}) {
     const RenderResult result = RenderFig("default", settings, threads);
     const EffectSeconds& t = result.effect_seconds;

@@ -119,15 +119,15 @@ TEST_P(PacketShading, EqualsShadingEachRayAlone) {
 INSTANTIATE_TEST_SUITE_P(
     Scenes, PacketShading,
     ::testing::Values(
-        PacketCase{"DefaultHard", [] { return MakeBuiltinScene("default"); }, Method::kOff},
-        PacketCase{"MixedHard", MixedScene, Method::kOff},
+        PacketCase{"DefaultHard", [] { return MakeBuiltinScene("default"); }, Method::kBaseline},
+        PacketCase{"MixedHard", MixedScene, Method::kBaseline},
         PacketCase{"MixedUniform", MixedScene, Method::kUniform},
         // Fewer rays than a packet: several points' rays share packets, and with 3 a point's
         // rays straddle two.
         PacketCase{"MixedUniform4", MixedScene, Method::kUniform, 4},
         PacketCase{"MixedUniform3", MixedScene, Method::kUniform, 3},
         PacketCase{"MixedTpm", MixedScene, Method::kTpm},
-        PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kOff}),
+        PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kBaseline}),
     [](const auto& info) { return info.param.name; });
 
 // The irradiance at packets of points equals the scalar closed form's bits, including

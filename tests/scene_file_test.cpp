@@ -404,7 +404,7 @@ TEST(SceneFile, RenderDefaultsAreThoseOfRenderSettings) {
     ExpectSameRender(ParseSceneText(text, kFileName, ".").render, defaults);
   }
   // Documented in docs/scene-format.md.
-  EXPECT_EQ(defaults.aa.method, Method::kOff);
+  EXPECT_EQ(defaults.aa.method, Method::kBaseline);
   EXPECT_EQ(defaults.shadows.rays, 256);
   EXPECT_EQ(defaults.aa.eps, 0.05f);
   EXPECT_EQ(defaults.shadows.eps, 0.01f);
@@ -440,7 +440,7 @@ TEST(SceneFile, ReadsEveryRenderKey) {
   EXPECT_EQ(render.motion.method, Method::kUniform);
   EXPECT_EQ(render.motion.rays, 256);  // not given: the default
   EXPECT_EQ(render.motion.eps, 2e-3f);
-  EXPECT_EQ(render.dof.method, Method::kOff);
+  EXPECT_EQ(render.dof.method, Method::kBaseline);
   EXPECT_EQ(render.dof.rays, 32);
 }
 

@@ -161,7 +161,7 @@ void DirectLighting::EstimatePacket(const ShadingPacket& sp, const bool* active,
                                     const RandomStream* paths, PixelCounts* const* counts,
                                     Rgb* direct) const {
   const bool few_uniform = shadows_.method == Method::kUniform && shadows_.rays < RayPacket::kSize;
-  if (shadows_.method != Method::kOff && !few_uniform) {  // their own blocks per point
+  if (shadows_.method != Method::kBaseline && !few_uniform) {  // their own blocks per point
     for (int i = 0; i < count; ++i)
       if (active[i]) direct[i] = Estimate(sp[i], paths[i], *counts[i]);
     return;
@@ -363,14 +363,14 @@ Rgb DirectLighting::PointLights(const ShadingPoint& sp, PixelCounts& counts) con
 
 Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const RandomStream& path,
                                       PixelCounts& counts) const {
-  const bool timed = shadows_.method != Method::kOff;
+  const bool timed = shadows_.method != Method::kBaseline;
   const EffectTimer timer(timed ? EffectTimer::Bit(Effect::kShadows) : 0);
   const int shadow_rays_before = static_cast<int>(counts.rays.shadow);
   LightEstimate estimate;
   // Derived only by the methods that sample: hashing it costs more than a hard shadow.
   const auto random = [&] { return path.Child(streams::kShadow + index); };
   switch (shadows_.method) {
-    case Method::kOff:  // the paper's "perfect shadows": the centre decides for all the light
+    case Method::kBaseline:  // the paper's "perfect shadows": the centre decides for all the light
       estimate.sums = SampleQuadLightPoint(index, sp, HardShadowTarget(index, sp), false, counts);
       break;
     case Method::kFpm:

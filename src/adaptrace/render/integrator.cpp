@@ -82,13 +82,13 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
     : scene_(scene),
       settings_(settings),
       direct_(scene, settings.shadows),
-      draws_from_paths_(settings.shadows.method != Method::kOff ||
-                        settings.glossy.method != Method::kOff),
+      draws_from_paths_(settings.shadows.method != Method::kBaseline ||
+                        settings.glossy.method != Method::kBaseline),
       max_depth_(scene.description().max_depth) {
   for (const Material& m : scene.description().materials) {
     const bool transmits = MaxComponent(m.transmissive) > 0;
     material_paths_.push_back({transmits, !transmits && IsMirror(m),
-                               m.roughness > 0 && settings.glossy.method != Method::kOff,
+                               m.roughness > 0 && settings.glossy.method != Method::kBaseline,
                                m.emission + m.diffuse * scene.description().ambient});
   }
 }

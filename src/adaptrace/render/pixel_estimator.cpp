@@ -23,7 +23,7 @@ PixelEstimator::PixelEstimator(const Scene& scene, const RenderSettings& setting
       one_ray_per_pixel_(sampler_.samples_per_pixel() == 1 && !IsAdaptive(settings.aa.method) &&
                          !IsAdaptive(settings.motion.method)) {
   for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
-    if (settings[e].method != Method::kOff) pixel_timer_mask_ |= EffectTimer::Bit(e);
+    if (settings[e].method != Method::kBaseline) pixel_timer_mask_ |= EffectTimer::Bit(e);
 }
 
 void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const {

@@ -18,7 +18,7 @@ PixelSampler::PixelSampler(const RenderSettings& settings)
 
 PixelStreams PixelSampler::Streams(const RandomStream& pixel) const {
   PixelStreams out{pixel, RandomStream(), RandomStream(), RandomStream()};
-  if (settings_.aa.method != Method::kOff) out.film = pixel.Child(streams::kFilm);
+  if (settings_.aa.method != Method::kBaseline) out.film = pixel.Child(streams::kFilm);
   if (settings_.motion.method == Method::kJittered) out.time = pixel.Child(streams::kTime);
   if (settings_.dof.method == Method::kUniform) out.lens = pixel.Child(streams::kLens);
   return out;

@@ -40,7 +40,7 @@ class PixelSampler {
   Vec2 FilmOffset(int j, const PixelStreams& pixel) const;
 
  private:
-  static int Count(const EffectSettings& e) { return e.method == Method::kOff ? 1 : e.rays; }
+  static int Count(const EffectSettings& e) { return e.method == Method::kBaseline ? 1 : e.rays; }
   RenderSettings settings_;
   int samples_;
 };

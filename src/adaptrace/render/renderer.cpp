@@ -36,7 +36,8 @@ class TileRenderer {
   TileRenderer(const Scene& scene, const RenderOptions& options)
       : scene_(scene), options_(options), estimator_(scene, options.settings, options.seed) {
     estimator_.CountPixel(one_ray_pixel_, 1, false);
-    for (Effect e : kAllEffects) samples_randomly_ |= options.settings[e].method != Method::kOff;
+    for (Effect e : kAllEffects)
+      samples_randomly_ |= options.settings[e].method != Method::kBaseline;
   }
 
   // Renders one tile into the film; returns its counts. Stops early when cancelled,
@@ -134,7 +135,8 @@ class TileRenderer {
 
 std::array<bool, kEffectCount> TrackedEffects(const RenderSettings& settings) {
   std::array<bool, kEffectCount> tracked{};
-  for (Effect e : kAllEffects) tracked[static_cast<int>(e)] = settings[e].method != Method::kOff;
+  for (Effect e : kAllEffects)
+    tracked[static_cast<int>(e)] = settings[e].method != Method::kBaseline;
   return tracked;
 }
 

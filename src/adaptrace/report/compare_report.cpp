@@ -76,7 +76,7 @@ std::string EffectTitle(Effect e) {
 // The caption of a run of one effect's method, as figures 3, 5, 7 and 8 of the paper.
 std::string MethodCaption(Effect e, Method m, int rays) {
   switch (m) {
-    case Method::kOff:
+    case Method::kBaseline:
       switch (e) {
         case Effect::kAa:
           return "No antialiasing";
@@ -176,7 +176,7 @@ std::string SettingsSummary(const RenderSettings& settings) {
   std::vector<std::string> parts;
   for (Effect e : kAllEffects) {
     const EffectSettings& s = settings[e];
-    if (s.method == Method::kOff) continue;
+    if (s.method == Method::kBaseline) continue;
     std::string part = fmt::format("{} {} {}", EffectName(e), MethodName(e, s.method), s.rays);
     if (IsAdaptive(s.method)) part += fmt::format(" eps {}", s.eps);
     if (s.method == Method::kSqm)
@@ -282,7 +282,7 @@ ComparePlan PlanMethods(const RenderSettings& scene_settings, const CompareReque
     run.letter = Letter(plan.runs.size());
     run.method = std::string(MethodName(effect, method));
     run.eps = eps;
-    run.max_rays = method == Method::kOff ? 0 : max_rays;
+    run.max_rays = method == Method::kBaseline ? 0 : max_rays;
     run.family = run.method;
     run.caption = MethodCaption(effect, method, max_rays);
     if (eps && eps_list.size() > 1) run.caption += fmt::format(", \u03b5 = {}", *eps);
@@ -292,7 +292,7 @@ ComparePlan PlanMethods(const RenderSettings& scene_settings, const CompareReque
   };
   for (std::string_view name : chosen) {
     const Method method = *ParseMethod(effect, name);
-    if (method == Method::kOff)
+    if (method == Method::kBaseline)
       add(method, std::string(name), std::nullopt);
     else if (!IsAdaptive(method))
       add(method, fmt::format("{} {}", name, max_rays), std::nullopt);
@@ -331,10 +331,10 @@ ComparePlan PlanCombination(const RenderSettings& scene_settings, const CompareR
     }
   }
   for (Effect e : {a, b}) {
-    if (both[e].method == Method::kOff)
+    if (both[e].method == Method::kBaseline)
       throw InputError(fmt::format(
           "--effect: {} is off ({}) in this scene; give the methods to combine with --methods",
-          EffectName(e), MethodName(e, Method::kOff)));
+          EffectName(e), MethodName(e, Method::kBaseline)));
     if (request.max_rays) {
       CheckRays(*request.max_rays);
       both[e].rays = *request.max_rays;
@@ -359,7 +359,7 @@ ComparePlan PlanCombination(const RenderSettings& scene_settings, const CompareR
     PlannedRun run;
     run.letter = Letter(plan.runs.size());
     run.method = std::move(method);
-    run.max_rays = settings[a].method == Method::kOff ? settings[b].rays : settings[a].rays;
+    run.max_rays = settings[a].method == Method::kBaseline ? settings[b].rays : settings[a].rays;
     run.family = label;
     run.caption = std::move(caption);
     run.file_stem = FileStem(run.letter, label);
@@ -368,7 +368,7 @@ ComparePlan PlanCombination(const RenderSettings& scene_settings, const CompareR
   };
   for (Effect only : {a, b}) {
     RenderSettings settings = both;
-    settings[only == a ? b : a].method = Method::kOff;
+    settings[only == a ? b : a].method = Method::kBaseline;
     add(settings, "only " + phrase(only), phrase(only),
         "Only " + EffectMethodPhrase(only, both[only].method));
   }
@@ -655,7 +655,7 @@ std::vector<PlotSeries> ErrorSeries(const CompareReport& report, bool by_time, i
       const Method m = report.plan.layout == CompareLayout::kMethods
                            ? run.run.settings[report.plan.effects[0]].method
                            : Method::kAdaptive;
-      std::string colour = m == Method::kOff       ? "#888888"
+      std::string colour = m == Method::kBaseline  ? "#888888"
                            : m == Method::kUniform ? "#222222"
                                                    : kPalette[palette++ % 8];
       series.push_back({run.family, colour, {}});
@@ -1130,7 +1130,7 @@ double EstimatedCost(const RenderSettings& settings) {
   double cost = 1;
   for (Effect e : kAllEffects) {
     const EffectSettings& s = settings[e];
-    if (s.method == Method::kOff) continue;
+    if (s.method == Method::kBaseline) continue;
     cost *= IsAdaptive(s.method) ? 1 + s.rays / 20.0 : s.rays;
   }
   return cost;

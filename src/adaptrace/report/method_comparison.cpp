@@ -21,7 +21,7 @@ std::string SettingsKey(const RenderSettings& settings) {
   for (Effect e : kAllEffects) {
     const EffectSettings& s = settings[e];
     key += fmt::format("{}:{}", EffectName(e), MethodName(e, s.method));
-    if (s.method != Method::kOff) key += fmt::format(":{}", s.rays);
+    if (s.method != Method::kBaseline) key += fmt::format(":{}", s.rays);
     if (IsAdaptive(s.method)) key += fmt::format(":{}", s.eps);
     if (s.method == Method::kSqm) key += fmt::format(":{}:{}", s.sqm_depth, s.sqm_reuse);
     key += ';';

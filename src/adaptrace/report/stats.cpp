@@ -74,7 +74,7 @@ std::string RenderSummary(const RenderOptions& options, const RenderResult& resu
   for (Effect e : kAllEffects) {
     const EffectSettings& settings = options.settings[e];
     const auto& c = result.counts.effect(e);
-    if (settings.method == Method::kOff || c.points == 0) continue;
+    if (settings.method == Method::kBaseline || c.points == 0) continue;
     summary += fmt::format(
         "\n  {:<7} {:<10} {} points, {} refined, {} rays (mean {:.2f}, max {} per point), "
         "{:.3f} s ({:.3f} s self)",

@@ -13,20 +13,20 @@ using NamedMethod = std::pair<std::string_view, Method>;
 
 const std::vector<NamedMethod>& MethodTable(Effect effect) {
   static const std::vector<NamedMethod> aa = {
-      {"none", Method::kOff}, {"uniform", Method::kUniform}, {"stratified", Method::kStratified},
-      {"sqm", Method::kSqm},  {"fum", Method::kFum},         {"tum", Method::kTum}};
-  static const std::vector<NamedMethod> shadows = {{"hard", Method::kOff},
+      {"none", Method::kNone}, {"uniform", Method::kUniform}, {"stratified", Method::kStratified},
+      {"sqm", Method::kSqm},   {"fum", Method::kFum},         {"tum", Method::kTum}};
+  static const std::vector<NamedMethod> shadows = {{"hard", Method::kHard},
                                                    {"uniform", Method::kUniform},
                                                    {"sqm", Method::kSqm},
                                                    {"fpm", Method::kFpm},
                                                    {"tpm", Method::kTpm}};
   static const std::vector<NamedMethod> glossy = {
-      {"mirror", Method::kOff}, {"uniform", Method::kUniform}, {"adaptive", Method::kAdaptive}};
-  static const std::vector<NamedMethod> motion = {{"none", Method::kOff},
+      {"mirror", Method::kMirror}, {"uniform", Method::kUniform}, {"adaptive", Method::kAdaptive}};
+  static const std::vector<NamedMethod> motion = {{"none", Method::kNone},
                                                   {"uniform", Method::kUniform},
                                                   {"jittered", Method::kJittered},
                                                   {"adaptive", Method::kAdaptive}};
-  static const std::vector<NamedMethod> dof = {{"none", Method::kOff},
+  static const std::vector<NamedMethod> dof = {{"none", Method::kNone},
                                                {"uniform", Method::kUniform}};
   switch (effect) {
     case Effect::kAa:

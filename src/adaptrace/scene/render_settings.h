@@ -17,20 +17,26 @@ inline constexpr Effect kAllEffects[kEffectCount] = {Effect::kAa, Effect::kShado
 
 // Every method of every effect. Which are valid for an effect: MethodsOf(effect).
 enum class Method {
-  kOff,         // aa none, shadows hard, glossy mirror, motion none, dof none
-  kUniform,     // N uniformly random samples (motion: N times evenly spread)
-  kStratified,  // aa: N jittered samples on a sqrt(N) x sqrt(N) grid
-  kJittered,    // motion: one random time in each of N equal slices of the shutter
-  kSqm,         // stratified quadrant method (aa, shadows)
-  kFum,         // full uniform method (aa)
-  kTum,         // thresholded uniform method (aa)
-  kFpm,         // full penumbra method (shadows)
-  kTpm,         // thresholded penumbra method (shadows)
-  kAdaptive,    // glossy: 4 test rays then doubling; motion: 5 test times then full N
+  // The effect without distributed rays, one deterministic ray as in Whitted's tracer: aa
+  // none (the pixel centre), shadows hard (the light's centre), glossy mirror, motion none
+  // (shutter time 0), dof none (pinhole). kNone, kHard and kMirror name it per effect.
+  kBaseline,
+  kUniform,             // N uniformly random samples (motion: N times evenly spread)
+  kStratified,          // aa: N jittered samples on a sqrt(N) x sqrt(N) grid
+  kJittered,            // motion: one random time in each of N equal slices of the shutter
+  kSqm,                 // stratified quadrant method (aa, shadows)
+  kFum,                 // full uniform method (aa)
+  kTum,                 // thresholded uniform method (aa)
+  kFpm,                 // full penumbra method (shadows)
+  kTpm,                 // thresholded penumbra method (shadows)
+  kAdaptive,            // glossy: 4 test rays then doubling; motion: 5 test times then full N
+  kNone = kBaseline,    // aa, motion, dof
+  kHard = kBaseline,    // shadows
+  kMirror = kBaseline,  // glossy
 };
 
 struct EffectSettings {
-  Method method = Method::kOff;
+  Method method = Method::kBaseline;
   int rays = 256;          // N for uniform methods; the maximum for adaptive ones
   float eps = 0.05f;       // the paper's epsilon: colour difference that triggers refinement
   int sqm_depth = 3;       // SQM: levels of quadrant recursion below the first 4 samples
@@ -38,11 +44,11 @@ struct EffectSettings {
 };
 
 struct RenderSettings {
-  EffectSettings aa{Method::kOff, 256, 0.05f};
-  EffectSettings shadows{Method::kOff, 256, 0.01f};
-  EffectSettings glossy{Method::kOff, 256, 0.05f};
-  EffectSettings motion{Method::kOff, 256, 0.01f};
-  EffectSettings dof{Method::kOff, 256, 0.05f};
+  EffectSettings aa{Method::kBaseline, 256, 0.05f};
+  EffectSettings shadows{Method::kBaseline, 256, 0.01f};
+  EffectSettings glossy{Method::kBaseline, 256, 0.05f};
+  EffectSettings motion{Method::kBaseline, 256, 0.01f};
+  EffectSettings dof{Method::kBaseline, 256, 0.05f};
 
   EffectSettings& operator[](Effect e);
   const EffectSettings& operator[](Effect e) const;

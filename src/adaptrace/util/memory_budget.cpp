@@ -120,7 +120,7 @@ double SceneGeometryBytes(const SceneDescription& scene) {
 
 int TrackedEffects(const RenderSettings& settings) {
   int tracked = 0;
-  for (Effect e : kAllEffects) tracked += settings[e].method != Method::kOff;
+  for (Effect e : kAllEffects) tracked += settings[e].method != Method::kBaseline;
   return tracked;
 }
 
