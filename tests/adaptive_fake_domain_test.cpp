@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <utility>
@@ -373,6 +375,32 @@ TEST(Sqm, ConstantDomainStopsAtFourAndAnEdgeThroughTheMiddleSplitsOnce) {
     EXPECT_EQ(edge.samples, split.samples);
     EXPECT_TRUE(split.refined);
   }
+}
+
+// ----------------------------------------------------------------------------------------
+// adaptive/ knows no physics and no ray tracer: its headers include only each other, util/
+// and the standard library.
+
+TEST(AdaptiveFolder, IncludesNothingFromTheRendererTheAcceleratorThePacketsOrEmbree) {
+  namespace fs = std::filesystem;
+  const fs::path folder =
+      fs::path(ADAPTRACE_TEST_DATA).parent_path().parent_path() / "src" / "adaptrace" / "adaptive";
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    ++files;
+    std::ifstream in(entry.path());
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+      if (line.rfind("#include", 0) != 0) continue;
+      const bool allowed = line.find("<adaptrace/adaptive/") != std::string::npos ||
+                           line.find("<adaptrace/util/") != std::string::npos ||
+                           line.find("<adaptrace/") == std::string::npos;
+      EXPECT_TRUE(allowed) << entry.path().filename().string() << ":" << number << ": " << line;
+      EXPECT_EQ(line.find("embree"), std::string::npos)
+          << entry.path().filename().string() << ":" << number << ": " << line;
+    }
+  }
+  EXPECT_GE(files, 8) << folder;
 }
 
 }  // namespace
