@@ -141,7 +141,7 @@ void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: 
 // Warnings about settings that run but waste the time they take.
 void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
   const EffectSettings& dof = description.render.dof;
-  if (dof.method != Method::kOff && description.camera.aperture_radius == 0)
+  if (dof.method != Method::kBaseline && description.camera.aperture_radius == 0)
     Warn(fmt::format(
         "--dof {} with the camera's aperture 0 ({}): a pinhole has no depth of field, so the {} "
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "

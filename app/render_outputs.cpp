@@ -17,7 +17,7 @@ std::vector<HeatmapFile> PlanHeatmaps(const std::string& heatmap, const std::str
   std::vector<HeatmapFile> files;
   if (heatmap.empty()) return files;
   for (Effect e : kAllEffects) {
-    if (settings[e].method == Method::kOff) continue;
+    if (settings[e].method == Method::kBaseline) continue;
     if (!only_effect.empty() && EffectName(e) != only_effect) continue;
     const std::string base =
         only_effect.empty() ? WithSuffix(heatmap, fmt::format("-{}", EffectName(e))) : heatmap;

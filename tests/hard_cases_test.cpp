@@ -27,7 +27,7 @@ TEST_P(HardCaseTest, TwinDiffersOnlyByTheFeature) {
   EXPECT_LE(without.spheres.size(), with.spheres.size());
   EXPECT_LE(without.quads.size(), with.quads.size());
   EXPECT_LE(without.quad_lights.size(), with.quad_lights.size());
-  EXPECT_NE(with.render[GetParam().effect].method, Method::kOff);
+  EXPECT_NE(with.render[GetParam().effect].method, Method::kBaseline);
 }
 
 // The largest difference of mean brightness over 8 x 8 blocks between two renders.
