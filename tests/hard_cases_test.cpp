@@ -9,9 +9,11 @@
 #include <cmath>
 
 namespace adaptrace {
-namespace {
 
+// Test names and failure messages name the case (found by argument-dependent lookup).
 void PrintTo(const HardCase& c, std::ostream* os) { *os << c.name; }
+
+namespace {
 
 class HardCaseTest : public ::testing::TestWithParam<HardCase> {};
 

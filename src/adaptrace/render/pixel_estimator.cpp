@@ -32,7 +32,7 @@ void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool 
 
 Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
   const EffectTimer timer(pixel_timer_mask_);
-  const PixelStreams pixel = sampler_.Streams(PixelStream(seed_, x, y));
+  const PixelStreams pixel = sampler_.Streams(PixelStream(seed_, x, y, settings_.sampler));
   switch (settings_.aa.method) {
     case Method::kFum:
       return Fum(x, y, pixel, counts, false);

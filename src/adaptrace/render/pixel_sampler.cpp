@@ -19,8 +19,12 @@ PixelSampler::PixelSampler(const RenderSettings& settings)
 PixelStreams PixelSampler::Streams(const RandomStream& pixel) const {
   PixelStreams out{pixel, RandomStream(), RandomStream(), RandomStream()};
   if (settings_.aa.method != Method::kOff) out.film = pixel.Child(streams::kFilm);
-  if (settings_.motion.method == Method::kJittered) out.time = pixel.Child(streams::kTime);
-  if (settings_.dof.method == Method::kUniform) out.lens = pixel.Child(streams::kLens);
+  // Under the Sobol sampler the film position, lens and time of camera sample j are
+  // dimensions 0-1, 2-3 and 4 of one sequence's point j: stratified together.
+  if (settings_.motion.method == Method::kJittered)
+    out.time = pixel.Child(streams::kTime).WithDimensions(4);
+  if (settings_.dof.method == Method::kUniform)
+    out.lens = pixel.Child(streams::kLens).WithDimensions(2);
   return out;
 }
 

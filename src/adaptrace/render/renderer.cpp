@@ -99,9 +99,9 @@ class TileRenderer {
       for (int i = 0; i < count; ++i) {
         // Without a sampling method nothing draws from the streams: not worth hashing.
         const PixelStreams pixel =
-            samples_randomly_
-                ? estimator_.sampler().Streams(PixelStream(options_.seed, x_start + i, y))
-                : PixelStreams{};
+            samples_randomly_ ? estimator_.sampler().Streams(PixelStream(
+                                    options_.seed, x_start + i, y, options_.settings.sampler))
+                              : PixelStreams{};
         scene_.camera().GenerateRay(estimator_.sampler().Sample(x_start + i, y, 0, pixel),
                                     b.rays[i]);
         b.paths[i] = estimator_.integrator().Branch(pixel.pixel, streams::kPath);

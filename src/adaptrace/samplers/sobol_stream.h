@@ -2,7 +2,8 @@
 // One Owen-scrambled Sobol sequence for one domain at one point: sample k of the domain is
 // point k of the sequence, so a method that doubles its samples (4, 8, 16, ...) consumes
 // stratified prefixes. The stream's key (a RandomStream key: pixel, path, domain) seeds the
-// scrambling of each of its dimensions independently.
+// scrambling of each of its dimensions independently. RandomStream draws from it under
+// SampleSequence::kSobol.
 
 #include <adaptrace/samplers/owen_scrambling.h>
 #include <adaptrace/samplers/sobol.h>
@@ -14,14 +15,14 @@ class SobolStream {
  public:
   explicit SobolStream(uint64_t key) : key_(key) {}
 
-  // Sample `index` of a 1D domain (Sobol dimension 0, the scrambled van der Corput points).
-  float Get1D(uint32_t index) const {
-    return BitsToUnit(OwenScramble(SobolBits(index, 0), DimensionSeed(0)));
+  // Sample `index` of Sobol dimension `dimension` (< kSobolDimensions).
+  float Get1D(uint32_t index, uint32_t dimension = 0) const {
+    return BitsToUnit(
+        OwenScramble(SobolBits(index, static_cast<int>(dimension)), DimensionSeed(dimension)));
   }
-  // Sample `index` of a 2D domain: Sobol dimensions 0 and 1, a (0, 2)-sequence.
-  Vec2 Get2D(uint32_t index) const {
-    return {BitsToUnit(OwenScramble(SobolBits(index, 0), DimensionSeed(0))),
-            BitsToUnit(OwenScramble(SobolBits(index, 1), DimensionSeed(1)))};
+  // Sample `index` of dimensions `first` and `first` + 1; 0 and 1 are a (0, 2)-sequence.
+  Vec2 Get2D(uint32_t index, uint32_t first = 0) const {
+    return {Get1D(index, first), Get1D(index, first + 1)};
   }
 
  private:

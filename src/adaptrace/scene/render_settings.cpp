@@ -105,6 +105,16 @@ std::optional<Method> ParseMethod(Effect effect, std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view SamplerName(SampleSequence sampler) {
+  return sampler == SampleSequence::kSobol ? "sobol" : "independent";
+}
+
+std::optional<SampleSequence> ParseSampler(std::string_view name) {
+  if (name == "independent") return SampleSequence::kIndependent;
+  if (name == "sobol") return SampleSequence::kSobol;
+  return std::nullopt;
+}
+
 bool IsAdaptive(Method method) {
   switch (method) {
     case Method::kSqm:

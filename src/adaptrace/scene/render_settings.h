@@ -3,6 +3,8 @@
 // methods, the maximum for adaptive ones) and the adaptive parameters. The names are the
 // paper's and are an interface: scene files and CLI flags use them.
 
+#include <adaptrace/util/random.h>
+
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,6 +45,8 @@ struct RenderSettings {
   EffectSettings glossy{Method::kOff, 256, 0.05f};
   EffectSettings motion{Method::kOff, 256, 0.01f};
   EffectSettings dof{Method::kOff, 256, 0.05f};
+  // Where every domain's samples come from (pixel position, lens, time, light, lobe).
+  SampleSequence sampler = SampleSequence::kIndependent;
 
   EffectSettings& operator[](Effect e);
   const EffectSettings& operator[](Effect e) const;
@@ -63,6 +67,10 @@ std::string_view MethodName(Effect effect, Method method);
 std::optional<Method> ParseMethod(Effect effect, std::string_view name);
 
 bool IsAdaptive(Method method);
+
+// "independent", "sobol": the names of --sampler and the scene files' "sampler".
+std::string_view SamplerName(SampleSequence sampler);
+std::optional<SampleSequence> ParseSampler(std::string_view name);
 
 // Every effect's settings, plus the rules between effects: one adaptive method at most in
 // the pixel domain (an adaptive antialiasing method and adaptive motion blur would both

@@ -26,26 +26,59 @@ struct Vec2 {
   float x = 0, y = 0;
 };
 
-// One stream of uniform numbers in [0, 1), addressed by sample index and dimension.
+// Where a stream's samples come from (RenderSettings::sampler):
+//   kIndependent  each sample a hash of (stream, index, dimension): independent numbers
+//   kSobol        sample k of the stream is point k of an Owen-scrambled Sobol sequence that
+//                 the stream's key scrambles: every power-of-two prefix is stratified, and
+//                 different streams (points, domains) are independently scrambled
+enum class SampleSequence : uint8_t { kIndependent, kSobol };
+
+// The Owen-scrambled Sobol sequence behind SampleSequence::kSobol (samplers/sobol_stream.cpp):
+// sample `index` of Sobol dimension `dimension` (and the next one), scrambled by `key`.
+float SobolSample1D(uint64_t key, uint64_t index, uint32_t dimension);
+Vec2 SobolSample2D(uint64_t key, uint64_t index, uint32_t dimension);
+
+// One domain's stream of uniform samples in [0, 1), addressed by sample index and dimension:
+// the light samples of one shading point, the lobe samples of one glossy point, the film
+// positions of one pixel. Derived streams (Child) take their parent's sequence.
 class RandomStream {
  public:
-  constexpr explicit RandomStream(uint64_t key) : key_(MixBits(key)) {}
+  constexpr explicit RandomStream(uint64_t key,
+                                  SampleSequence sequence = SampleSequence::kIndependent)
+      : key_(MixBits(key)), sequence_(sequence) {}
   constexpr RandomStream() = default;  // for arrays filled before use
 
   // A derived, statistically independent stream, e.g. for one shading point's shadow rays.
-  constexpr RandomStream Child(uint64_t tag) const { return RandomStream(HashCombine(key_, tag)); }
+  constexpr RandomStream Child(uint64_t tag) const {
+    return RandomStream(HashCombine(key_, tag), sequence_);
+  }
+  // The same stream drawing from Sobol dimensions `first`, first + 1, ...: the domains of one
+  // point that are sampled together (a pixel's film position, lens and time) take distinct
+  // dimensions of one sequence, so they are stratified jointly. No effect on independent
+  // streams.
+  constexpr RandomStream WithDimensions(uint32_t first) const {
+    RandomStream stream = *this;
+    stream.first_dimension_ = first;
+    return stream;
+  }
 
-  constexpr float Uniform(uint64_t sample_index, uint32_t dimension = 0) const {
+  float Uniform(uint64_t sample_index, uint32_t dimension = 0) const {
+    if (sequence_ == SampleSequence::kSobol)
+      return SobolSample1D(key_, sample_index, first_dimension_ + dimension);
     return ToUnit(HashCombine(HashCombine(key_, sample_index), dimension));
   }
-  // Two numbers for one sample from a single 64-bit hash: its top two 24-bit fields. Half
-  // the hashing of two Uniform calls, and each shadow, lens and film sample draws one.
-  constexpr Vec2 Uniform2D(uint64_t sample_index, uint32_t first_dimension = 0) const {
+  // Two numbers for one sample. Independent: from a single 64-bit hash, its top two 24-bit
+  // fields (half the hashing of two Uniform calls; each shadow, lens and film sample draws
+  // one).
+  Vec2 Uniform2D(uint64_t sample_index, uint32_t first_dimension = 0) const {
+    if (sequence_ == SampleSequence::kSobol)
+      return SobolSample2D(key_, sample_index, first_dimension_ + first_dimension);
     uint64_t bits = HashCombine(key_, sample_index);
     if (first_dimension != 0) bits = HashCombine(bits, first_dimension);
     return {ToUnit(bits), ToUnit(bits << 24)};
   }
   constexpr uint64_t key() const { return key_; }
+  constexpr SampleSequence sequence() const { return sequence_; }
 
  private:
   static constexpr float ToUnit(uint64_t bits) {
@@ -53,12 +86,15 @@ class RandomStream {
   }
 
   uint64_t key_ = 0;
+  SampleSequence sequence_ = SampleSequence::kIndependent;
+  uint32_t first_dimension_ = 0;  // Sobol only
 };
 
 // The stream of one pixel for one render seed.
-constexpr RandomStream PixelStream(uint64_t seed, int x, int y) {
+constexpr RandomStream PixelStream(uint64_t seed, int x, int y,
+                                   SampleSequence sequence = SampleSequence::kIndependent) {
   return RandomStream(
-      HashCombine(HashCombine(seed, static_cast<uint64_t>(x)), static_cast<uint64_t>(y)));
+      HashCombine(HashCombine(seed, static_cast<uint64_t>(x)), static_cast<uint64_t>(y)), sequence);
 }
 
 }  // namespace adaptrace
