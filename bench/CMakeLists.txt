@@ -1,8 +1,15 @@
 find_package(benchmark REQUIRED)
 
+# The ray log (ray_recorder.h): Embree's query functions wrapped at link time, so the
+# library's queries carry no recording code.
+add_library(adaptrace_ray_recorder STATIC ray_recorder.cpp)
+target_link_libraries(adaptrace_ray_recorder PUBLIC adaptrace_core PRIVATE embree)
+target_link_options(adaptrace_ray_recorder INTERFACE
+  -Wl,--wrap=rtcIntersect1,--wrap=rtcOccluded1,--wrap=rtcIntersect8,--wrap=rtcOccluded8)
+
 # Throughput: renderer vs raw Embree (Google Benchmark).
 add_executable(adaptrace_bench render_bench.cpp)
-target_link_libraries(adaptrace_bench PRIVATE adaptrace_core benchmark::benchmark)
+target_link_libraries(adaptrace_bench PRIVATE adaptrace_ray_recorder benchmark::benchmark)
 
 # Speed and quality of every method against uniform sampling on the paper's figure scenes.
 add_executable(adaptrace_quality_bench quality_bench.cpp)
@@ -10,7 +17,7 @@ target_link_libraries(adaptrace_quality_bench PRIVATE adaptrace_core CLI11::CLI1
 
 # Speed of each uniform distributed effect against raw Embree on the same rays (issue 3).
 add_executable(adaptrace_effects_bench effects_bench.cpp)
-target_link_libraries(adaptrace_effects_bench PRIVATE adaptrace_core CLI11::CLI11)
+target_link_libraries(adaptrace_effects_bench PRIVATE adaptrace_ray_recorder CLI11::CLI11)
 
 set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

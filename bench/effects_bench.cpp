@@ -12,7 +12,7 @@
 //              shares use CPU time with one thread (other processes on a shared machine
 //              barely move it) and wall time with more.
 //   raw Embree the same rays, recorded during one extra one-thread render with
-//              Accelerator::SetThreadRayLog and replayed with no shading, the same calls
+//              bench::RayRecording (ray_recorder.h) and replayed with no shading, the same calls
 //              (packets as 8-wide packets, single rays one at a time), on --threads threads.
 //              Renders, replays and the incoherent rays below alternate; every share is
 //              the median over the repeats of the ratio of runs made back to back (this
@@ -59,6 +59,8 @@
 #include <functional>
 #include <limits>
 #include <optional>
+
+#include "ray_recorder.h"
 
 namespace adaptrace {
 namespace {
@@ -305,9 +307,8 @@ EffectResult RunEffect(const EffectBench& bench, const Options& o) {
   {
     RenderOptions recording = options;
     recording.threads = 1;
-    Accelerator::SetThreadRayLog(&log);
+    const bench::RayRecording recorder(&log);
     Render(scene, recording);
-    Accelerator::SetThreadRayLog(nullptr);
   }
   result.logged_rays = log.size();
   // Renders, replays and incoherent rays alternate, so each ratio compares runs made under

@@ -32,6 +32,8 @@
 #include <memory>
 #include <vector>
 
+#include "ray_recorder.h"
+
 namespace adaptrace {
 namespace {
 
@@ -68,9 +70,8 @@ const Accelerator::RayLog& RecordedRays(int index) {
     slot = std::make_unique<Accelerator::RayLog>();
     RenderOptions options;
     options.threads = 1;
-    Accelerator::SetThreadRayLog(slot.get());
+    const bench::RayRecording recorder(slot.get());
     Render(CachedScene(index), options);
-    Accelerator::SetThreadRayLog(nullptr);
   }
   return *slot;
 }
@@ -179,9 +180,8 @@ void BM_MinimalLoopRaw(benchmark::State& state) {
     log = std::make_unique<Accelerator::RayLog>();
     const Scene& scene = CachedScene(static_cast<int>(state.range(0)));
     float sink = 0;
-    Accelerator::SetThreadRayLog(log.get());
+    const bench::RayRecording recorder(log.get());
     MinimalDirectLighting(scene, 0, scene.camera().height(), &sink);
-    Accelerator::SetThreadRayLog(nullptr);
   }
   ReplayRays(state, *log, true);
 }

@@ -33,8 +33,6 @@ void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
   if (code != RTC_ERROR_NONE) *last_error = message ? message : "unknown Embree error";
 }
 
-thread_local Accelerator::RayLog* t_ray_log = nullptr;
-
 // Fewer active shadow rays than this go to Embree one by one.
 constexpr int kMinOcclusionPacket = 2;
 
@@ -270,18 +268,17 @@ struct Accelerator::Impl {
   }
 
   // The hit in three stores where built for AVX (its first eight floats, the next four, the
-  // scale): shading loads pairs of its floats, and a load spanning two separate scalar stores
-  // cannot be forwarded from them (it stalls until they reach the cache).
+  // scale): shading reads it as whole vectors (docs/benchmarks.md, "Stores and loads").
   static void StoreHit(const SurfaceHit& h, SurfaceHit* out) {
-#if defined(__AVX__)
+#if defined(ADAPTRACE_SIMD_8)
     static_assert(offsetof(SurfaceHit, shading_normal) == 28 && offsetof(SurfaceHit, light) == 44 &&
                   offsetof(SurfaceHit, scale) == 48);
     auto* floats = reinterpret_cast<float*>(out);
-    _mm256_storeu_ps(
-        floats, _mm256_setr_ps(h.t, h.point.x, h.point.y, h.point.z, h.geometric_normal.x,
-                               h.geometric_normal.y, h.geometric_normal.z, h.shading_normal.x));
-    _mm_storeu_ps(floats + 8,
-                  _mm_setr_ps(h.shading_normal.y, h.shading_normal.z,
+    simd::Store(floats,
+                simd::LanesOf(h.t, h.point.x, h.point.y, h.point.z, h.geometric_normal.x,
+                              h.geometric_normal.y, h.geometric_normal.z, h.shading_normal.x));
+    simd::Store(floats + 8,
+                simd::LanesOf(h.shading_normal.y, h.shading_normal.z,
                               std::bit_cast<float>(h.material), std::bit_cast<float>(h.light)));
     out->scale = h.scale;
 #else
@@ -327,8 +324,6 @@ RTCRayHit TraceClosest(RTCScene scene, const Ray& ray) {
 }  // namespace
 
 bool Accelerator::Intersect(const Ray& ray, SurfaceHit* hit) const {
-  if (t_ray_log) [[unlikely]]
-    t_ray_log->closest.push_back(ray);
   const RTCRayHit rayhit = TraceClosest(impl_->rtc_scene, ray);
   if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   Impl::StoreHit(
@@ -343,8 +338,6 @@ bool Accelerator::IntersectRaw(const Ray& ray) const {
 }
 
 bool Accelerator::Occluded(const Ray& ray) const {
-  if (t_ray_log) [[unlikely]]
-    t_ray_log->occlusion.push_back(ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r;
@@ -357,17 +350,9 @@ namespace {
 // The lanes' mask, id and flags, and `valid`, as Embree reads them.
 void FillPacketConstants(const bool* active, int* valid, RTCRay8* packet) {
   simd::StoreValidLanes(active, valid);
-#if defined(__AVX__)
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->mask), _mm256_set1_epi32(-1));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->id),
-                      _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(packet->flags), _mm256_setzero_si256());
-#else
-  for (int i = 0; i < Accelerator::kPacketSize; ++i) {
-    packet->mask[i] = 0xffffffffu, packet->id[i] = static_cast<unsigned>(i);
-    packet->flags[i] = 0;
-  }
-#endif
+  simd::FillEightInts(-1, packet->mask);
+  simd::StoreLaneNumbers(packet->id);
+  simd::FillEightInts(0, packet->flags);
 }
 
 // Rays [0, count) into the packet's lanes (the others repeat ray 0 and are not valid). Each
@@ -414,19 +399,14 @@ void TraceOccluded8(RTCScene scene, const int* valid, RTCRay8* packet, bool* occ
 void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool* occluded) const {
   int active_count = 0;
   for (int i = 0; i < kPacketSize; ++i) active_count += active[i];
-  // A lone ray is cheaper as a single-ray query than as a packet (and is logged as one).
+  // A lone ray is cheaper as a single-ray query than as a packet (and is recorded as one).
   if (active_count < kMinOcclusionPacket) {
     for (int i = 0; i < kPacketSize; ++i) occluded[i] = active[i] && Occluded(rays.ray(i));
     return;
   }
-  if (t_ray_log) [[unlikely]] {
-    std::vector<Ray>& logged = t_ray_log->occlusion_packets.emplace_back();
-    for (int i = 0; i < kPacketSize; ++i)
-      if (active[i]) logged.push_back(rays.ray(i));
-  }
   alignas(32) int valid[kPacketSize];
   alignas(32) RTCRay8 packet;
-  // Whole vectors (memcpy moved halves, which Embree's whole-vector loads could not forward).
+  // Whole vectors, as Embree reads them.
   using simd::CopyEightLanes;
   CopyEightLanes(rays.origin_x, packet.org_x);
   CopyEightLanes(rays.origin_y, packet.org_y);
@@ -442,8 +422,6 @@ void Accelerator::OccludedPacket(const RayPacket& rays, const bool* active, bool
 }
 
 void Accelerator::IntersectPacket(const Ray* rays, int count, HitPacket* hits) const {
-  if (t_ray_log) [[unlikely]]
-    t_ray_log->packets.emplace_back(rays, rays + count);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -487,8 +465,6 @@ size_t Accelerator::RayLog::size() const {
   for (const auto& packet : occlusion_packets) n += packet.size();
   return n;
 }
-
-void Accelerator::SetThreadRayLog(RayLog* log) { t_ray_log = log; }
 
 size_t Accelerator::Replay(const RayLog& log, size_t begin, size_t end, bool single_rays) const {
   const auto part = [&](size_t n) { return std::pair{n * begin / 1000, n * end / 1000}; };

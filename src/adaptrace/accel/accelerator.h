@@ -38,8 +38,8 @@ class Accelerator {
   int IntersectPacketRaw(const Ray* rays, int count) const;
   bool OccludedRaw(const Ray& ray) const { return Occluded(ray); }
 
-  // Benchmark support: while a log is set on a thread, every query that thread makes is
-  // appended to it, so the same rays can be traced again with no shading at all.
+  // Benchmark support: rays recorded by the benchmarks (bench/ray_recorder.h), to be traced
+  // again with no shading at all.
   struct RayLog {
     std::vector<std::vector<Ray>> packets;            // coherent closest-hit queries
     std::vector<Ray> closest;                         // single closest-hit queries
@@ -47,7 +47,6 @@ class Accelerator {
     std::vector<std::vector<Ray>> occlusion_packets;  // shadow rays traced as packets
     size_t size() const;
   };
-  static void SetThreadRayLog(RayLog* log);
   // Traces a log's rays again and returns how many hit: the same calls (packets as
   // packets), or with `single_rays` every query one ray at a time.
   size_t Replay(const RayLog& log, size_t begin_fraction_of_1000 = 0,

@@ -16,7 +16,7 @@ struct Ray {
 
 // Up to 8 rays as coordinate arrays, the layout of Embree's packets: filled lane by lane in
 // loops the compiler vectorises. Trivial (no initialisers): a packet is made per shading
-// packet, and zeroing it showed in profiles.
+// packet, and every lane is written before it is read.
 struct RayPacket {
   static constexpr int kSize = 8;
   alignas(32) float origin_x[kSize], origin_y[kSize], origin_z[kSize];

@@ -22,32 +22,31 @@ Camera::Camera(const CameraDescription& d, int width, int height)
 // sin(phi) = cos(theta). Selects, not branches: the side is a coin toss per sample.
 // cos and sin within pi/4 by their Taylor series, within 3e-7 (libm's sincosf was a third of
 // a thin-lens ray's time).
-#if defined(__SSE2__)
+#if defined(ADAPTRACE_SIMD_4)
 namespace {
 
-using simd::Select;
-constexpr auto Splat = simd::Splat<__m128>;
+using namespace simd;
+constexpr auto Lanes = simd::Splat<Float4>;
 
-void SampleUnitDiscLanes(__m128 u, __m128 v, __m128* disc_x, __m128* disc_y) {
-  const __m128 a = _mm_sub_ps(_mm_mul_ps(Splat(2), u), Splat(1));
-  const __m128 b = _mm_sub_ps(_mm_mul_ps(Splat(2), v), Splat(1));
-  const __m128 sign = Splat(-0.0f);
-  const __m128 wide = _mm_cmpgt_ps(_mm_andnot_ps(sign, a), _mm_andnot_ps(sign, b));
-  const __m128 radius = Select(wide, a, b);
-  const __m128 x = _mm_mul_ps(Splat(kPi / 4), _mm_div_ps(Select(wide, b, a), radius));
-  const __m128 x2 = _mm_mul_ps(x, x);
-  __m128 c = _mm_add_ps(Splat(-1.0f / 720), _mm_mul_ps(x2, Splat(1.0f / 40320)));
-  c = _mm_add_ps(Splat(1.0f / 24), _mm_mul_ps(x2, c));
-  c = _mm_add_ps(Splat(-1.0f / 2), _mm_mul_ps(x2, c));
-  c = _mm_add_ps(Splat(1), _mm_mul_ps(x2, c));
-  __m128 s = _mm_add_ps(Splat(1.0f / 120), _mm_mul_ps(x2, Splat(-1.0f / 5040)));
-  s = _mm_add_ps(Splat(-1.0f / 6), _mm_mul_ps(x2, s));
-  s = _mm_mul_ps(x, _mm_add_ps(Splat(1), _mm_mul_ps(x2, s)));
+void SampleUnitDiscLanes(Float4 u, Float4 v, Float4* disc_x, Float4* disc_y) {
+  const Float4 a = Sub(Mul(Lanes(2), u), Lanes(1));
+  const Float4 b = Sub(Mul(Lanes(2), v), Lanes(1));
+  const Float4 sign = Lanes(-0.0f);
+  const Float4 wide = Greater(AndNot(sign, a), AndNot(sign, b));
+  const Float4 radius = Select(wide, a, b);
+  const Float4 x = Mul(Lanes(kPi / 4), Div(Select(wide, b, a), radius));
+  const Float4 x2 = Mul(x, x);
+  Float4 c = Add(Lanes(-1.0f / 720), Mul(x2, Lanes(1.0f / 40320)));
+  c = Add(Lanes(1.0f / 24), Mul(x2, c));
+  c = Add(Lanes(-1.0f / 2), Mul(x2, c));
+  c = Add(Lanes(1), Mul(x2, c));
+  Float4 s = Add(Lanes(1.0f / 120), Mul(x2, Lanes(-1.0f / 5040)));
+  s = Add(Lanes(-1.0f / 6), Mul(x2, s));
+  s = Mul(x, Add(Lanes(1), Mul(x2, s)));
   // The centre (a = b = 0) divided 0 by 0 above: it maps to itself.
-  const __m128 centre =
-      _mm_and_ps(_mm_cmpeq_ps(a, _mm_setzero_ps()), _mm_cmpeq_ps(b, _mm_setzero_ps()));
-  *disc_x = _mm_andnot_ps(centre, _mm_mul_ps(radius, Select(wide, c, s)));
-  *disc_y = _mm_andnot_ps(centre, _mm_mul_ps(radius, Select(wide, s, c)));
+  const Float4 centre = And(Equal(a, Lanes(0)), Equal(b, Lanes(0)));
+  *disc_x = AndNot(centre, Mul(radius, Select(wide, c, s)));
+  *disc_y = AndNot(centre, Mul(radius, Select(wide, s, c)));
 }
 
 }  // namespace
@@ -64,10 +63,10 @@ Vec2 CosSinQuarterPi(float x) {
 #endif
 
 Vec2 SampleUnitDisc(Vec2 u) {
-#if defined(__SSE2__)
-  __m128 x, y;
-  SampleUnitDiscLanes(_mm_set1_ps(u.x), _mm_set1_ps(u.y), &x, &y);
-  return {_mm_cvtss_f32(x), _mm_cvtss_f32(y)};
+#if defined(ADAPTRACE_SIMD_4)
+  Float4 x, y;
+  SampleUnitDiscLanes(Lanes(u.x), Lanes(u.y), &x, &y);
+  return {FirstLane(x), FirstLane(y)};
 #else
   const float a = 2 * u.x - 1, b = 2 * u.y - 1;
   if (a == 0 && b == 0) return {0, 0};
@@ -82,46 +81,44 @@ void Camera::ThinLensRays(const CameraSample* samples, int count, Ray* rays) con
   // Every ray through the lens meets the pinhole ray on the plane of focus:
   //   focus point = eye + pinhole direction * focus distance,
   //   origin = eye + (right * disc.x + up * disc.y) * aperture radius.
-#if defined(__SSE2__)
+#if defined(ADAPTRACE_SIMD_4)
   for (int i0 = 0; i0 < count; i0 += 4) {
     // Four lanes from i0; past `count` they repeat the last sample (and are not written).
     const int i1 = std::min(i0 + 1, count - 1), i2 = std::min(i0 + 2, count - 1),
               i3 = std::min(i0 + 3, count - 1);
     const auto load = [&](auto field) {
-      return _mm_setr_ps(field(samples[i0]), field(samples[i1]), field(samples[i2]),
-                         field(samples[i3]));
+      return LanesOf(field(samples[i0]), field(samples[i1]), field(samples[i2]),
+                     field(samples[i3]));
     };
-    const __m128 film_x = load([](const CameraSample& s) { return s.film.x; });
-    const __m128 film_y = load([](const CameraSample& s) { return s.film.y; });
-    __m128 disc_x, disc_y;
+    const Float4 film_x = load([](const CameraSample& s) { return s.film.x; });
+    const Float4 film_y = load([](const CameraSample& s) { return s.film.y; });
+    Float4 disc_x, disc_y;
     SampleUnitDiscLanes(load([](const CameraSample& s) { return s.lens.x; }),
                         load([](const CameraSample& s) { return s.lens.y; }), &disc_x, &disc_y);
     // The same operations in the same order as the pinhole's GenerateRay.
-    const __m128 ndc_x = _mm_sub_ps(
-        _mm_div_ps(_mm_mul_ps(Splat(2), film_x), Splat(static_cast<float>(width_))), Splat(1));
-    const __m128 ndc_y = _mm_sub_ps(
-        Splat(1), _mm_div_ps(_mm_mul_ps(Splat(2), film_y), Splat(static_cast<float>(height_))));
-    const __m128 across = _mm_mul_ps(ndc_x, Splat(half_width_));
-    const __m128 along = _mm_mul_ps(ndc_y, Splat(half_height_));
-    __m128 origin[3], direction[3];
+    const Float4 ndc_x =
+        Sub(Div(Mul(Lanes(2), film_x), Lanes(static_cast<float>(width_))), Lanes(1));
+    const Float4 ndc_y =
+        Sub(Lanes(1), Div(Mul(Lanes(2), film_y), Lanes(static_cast<float>(height_))));
+    const Float4 across = Mul(ndc_x, Lanes(half_width_));
+    const Float4 along = Mul(ndc_y, Lanes(half_height_));
+    Float4 origin[3], direction[3];
     for (int c = 0; c < 3; ++c) {
-      const __m128 pinhole =
-          _mm_add_ps(_mm_add_ps(Splat(forward_[c]), _mm_mul_ps(Splat(right_[c]), across)),
-                     _mm_mul_ps(Splat(up_[c]), along));
-      const __m128 focus = _mm_add_ps(Splat(eye_[c]), _mm_mul_ps(pinhole, Splat(focus_distance_)));
-      const __m128 offset =
-          _mm_add_ps(_mm_mul_ps(Splat(right_[c]), disc_x), _mm_mul_ps(Splat(up_[c]), disc_y));
-      origin[c] = _mm_add_ps(Splat(eye_[c]), _mm_mul_ps(offset, Splat(aperture_radius_)));
-      direction[c] = _mm_sub_ps(focus, origin[c]);
+      const Float4 pinhole =
+          Add(Add(Lanes(forward_[c]), Mul(Lanes(right_[c]), across)), Mul(Lanes(up_[c]), along));
+      const Float4 focus = Add(Lanes(eye_[c]), Mul(pinhole, Lanes(focus_distance_)));
+      const Float4 offset = Add(Mul(Lanes(right_[c]), disc_x), Mul(Lanes(up_[c]), disc_y));
+      origin[c] = Add(Lanes(eye_[c]), Mul(offset, Lanes(aperture_radius_)));
+      direction[c] = Sub(focus, origin[c]);
     }
-    const __m128 length_squared = _mm_add_ps(
-        _mm_add_ps(_mm_mul_ps(direction[0], direction[0]), _mm_mul_ps(direction[1], direction[1])),
-        _mm_mul_ps(direction[2], direction[2]));
-    const __m128 inverse_length = _mm_div_ps(Splat(1), _mm_sqrt_ps(length_squared));
+    const Float4 length_squared =
+        Add(Add(Mul(direction[0], direction[0]), Mul(direction[1], direction[1])),
+            Mul(direction[2], direction[2]));
+    const Float4 inverse_length = Div(Lanes(1), Sqrt(length_squared));
     alignas(16) float lanes[6][4];
     for (int c = 0; c < 3; ++c) {
-      _mm_store_ps(lanes[c], origin[c]);
-      _mm_store_ps(lanes[3 + c], _mm_mul_ps(direction[c], inverse_length));
+      Store(lanes[c], origin[c]);
+      Store(lanes[3 + c], Mul(direction[c], inverse_length));
     }
     for (int k = 0; k < 4 && i0 + k < count; ++k) {
       Ray& ray = rays[i0 + k];

@@ -21,27 +21,9 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
   return Dot(direction, face_normal) >= 0 ? hit.point + offset : hit.point - offset;
 }
 
-// A float is not finite when its exponent bits are all set: four floats at a time.
 bool AllFinite(const Rgb* colours, int count) {
   static_assert(sizeof(Rgb) == 3 * sizeof(float));
-  const char* bytes = reinterpret_cast<const char*>(colours);
-  const int floats = 3 * count;
-  int k = 0;
-#if defined(__SSE2__)
-  const __m128i exponent = _mm_set1_epi32(0x7f800000);
-  __m128i any = _mm_setzero_si128();
-  for (; k + 4 <= floats; k += 4) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 4 * k));
-    any = _mm_or_si128(any, _mm_cmpeq_epi32(_mm_and_si128(v, exponent), exponent));
-  }
-  if (_mm_movemask_epi8(any) != 0) return false;
-#endif
-  for (; k < floats; ++k) {
-    float v;
-    std::memcpy(&v, bytes + 4 * k, sizeof v);
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
+  return simd::AllFinite(reinterpret_cast<const float*>(colours), 3 * count);
 }
 
 namespace {
@@ -154,7 +136,7 @@ bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radian
 }
 
 namespace {
-#if defined(__SSE2__)
+#if defined(ADAPTRACE_SIMD_4)
 // BeginSurface's arithmetic for lanes [first, first + width of V) of a packet, with the same
 // operations in the same order: the same bits.
 template <class V>
@@ -222,11 +204,11 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
     colours[i] = PathsOf(m).emitted;
   }
   if (!any_surface) return false;
-#if defined(__AVX__)
-  SurfaceLanes<__m256>(hits, 0, sp, face_normal);
-#elif defined(__SSE2__)
-  SurfaceLanes<__m128>(hits, 0, sp, face_normal);
-  SurfaceLanes<__m128>(hits, 4, sp, face_normal);
+#if defined(ADAPTRACE_SIMD_8)
+  SurfaceLanes<simd::Float8>(hits, 0, sp, face_normal);
+#elif defined(ADAPTRACE_SIMD_4)
+  SurfaceLanes<simd::Float4>(hits, 0, sp, face_normal);
+  SurfaceLanes<simd::Float4>(hits, 4, sp, face_normal);
 #else
   for (int i = 0; i < kLanes; ++i) {
     Ray ray;

@@ -51,7 +51,7 @@ float PolygonFormFactorSum(const std::array<Vec3, N>& vertices, int count, const
   return sum;
 }
 
-#if defined(__SSE2__)
+#if defined(ADAPTRACE_SIMD_4)
 using namespace simd;
 
 // 1/sqrt(a) and 1/a to ~23 bits: the hardware estimate refined by one Newton step, much
@@ -116,15 +116,15 @@ inline V InRange(V length2) {
 // The sum for exactly four vertices with one edge per SSE lane: this runs once per shading
 // point and quad light, and scalar square roots and divisions dominated shading. Returns
 // false (and leaves `sum`) for a vertex out of range.
-bool QuadFormFactorSum(__m128 x, __m128 y, __m128 z, const Vec3& n, float* sum) {
-  const __m128 length2 = LengthSquared(x, y, z);
+bool QuadFormFactorSum(Float4 x, Float4 y, Float4 z, const Vec3& n, float* sum) {
+  const Float4 length2 = LengthSquared(x, y, z);
   if (Mask(InRange(length2)) != 0xf) return false;
   // The next vertex of each edge: lanes rotated by one.
-  const auto next = [](__m128 v) { return _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 3, 2, 1)); };
-  const __m128 term = EdgeTerms(x, y, z, next(x), next(y), next(z), length2, next(length2),
-                                _mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
+  const Float4 term =
+      EdgeTerms(x, y, z, RotateLanes(x), RotateLanes(y), RotateLanes(z), length2,
+                RotateLanes(length2), Splat<Float4>(n.x), Splat<Float4>(n.y), Splat<Float4>(n.z));
   alignas(16) float lanes[4];
-  _mm_store_ps(lanes, term);
+  Store(lanes, term);
   *sum = (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
   return true;
 }
@@ -231,12 +231,13 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
   // Lambert: E = L/2 * sum over edges of angle(v_i, v_i+1) * n . unit(v_i x v_i+1), over
   // the part of the light above the horizon (usually all of it: no clipping needed).
   float sum;
-#if defined(__SSE2__)
-  const __m128 x = _mm_sub_ps(_mm_load_ps(light.x.data()), _mm_set1_ps(p.x));
-  const __m128 y = _mm_sub_ps(_mm_load_ps(light.y.data()), _mm_set1_ps(p.y));
-  const __m128 z = _mm_sub_ps(_mm_load_ps(light.z.data()), _mm_set1_ps(p.z));
-  const __m128 height = DotLanes(x, y, z, _mm_set1_ps(n.x), _mm_set1_ps(n.y), _mm_set1_ps(n.z));
-  const bool all_above = _mm_movemask_ps(_mm_cmpge_ps(height, _mm_setzero_ps())) == 0xf;
+#if defined(ADAPTRACE_SIMD_4)
+  const Float4 x = Sub(Load<Float4>(light.x.data()), Splat<Float4>(p.x));
+  const Float4 y = Sub(Load<Float4>(light.y.data()), Splat<Float4>(p.y));
+  const Float4 z = Sub(Load<Float4>(light.z.data()), Splat<Float4>(p.z));
+  const Float4 height =
+      DotLanes(x, y, z, Splat<Float4>(n.x), Splat<Float4>(n.y), Splat<Float4>(n.z));
+  const bool all_above = Mask(GreaterOrEqual(height, Splat<Float4>(0.0f))) == 0xf;
   if (all_above && QuadFormFactorSum(x, y, z, n, &sum))
     return light.radiance * (0.5f * std::abs(sum));
 #endif
@@ -258,12 +259,12 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
 void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
                                const float* py, const float* pz, const float* nx, const float* ny,
                                const float* nz, Rgb* irradiance) {
-#if defined(__AVX__)
+#if defined(ADAPTRACE_SIMD_8)
   for (int i0 = 0; i0 < count; i0 += 8)
-    QuadLightIrradianceLanes<__m256>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
-#elif defined(__SSE2__)
+    QuadLightIrradianceLanes<Float8>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
+#elif defined(ADAPTRACE_SIMD_4)
   for (int i0 = 0; i0 < count; i0 += 4)
-    QuadLightIrradianceLanes<__m128>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
+    QuadLightIrradianceLanes<Float4>(light, i0, count, px, py, pz, nx, ny, nz, irradiance);
 #else
   for (int i = 0; i < count; ++i)
     irradiance[i] =

@@ -53,7 +53,7 @@ namespace {
 constexpr int kMaxLobesPerCall = 16;  // per-lane lobes: frames made this many at a time
 }  // namespace
 
-#if defined(__SSE2__)
+#if defined(ADAPTRACE_SIMD_4)
 namespace {
 using namespace simd;
 
@@ -169,15 +169,15 @@ namespace {
 template <bool kOneLobe, class FrameOf, class InversePowerOf>
 void SampleLobes(const FrameOf& frame_of, const InversePowerOf& inverse_power_of, const Vec2* u,
                  int count, Vec3* directions) {
-#if defined(__AVX2__)
+#if defined(ADAPTRACE_SIMD_INT_8)
   int i0 = 0;
   for (; i0 + 4 < count; i0 += 8)  // eight lanes while more than four are left
-    SampleLobeLanes<__m256, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
+    SampleLobeLanes<simd::Float8, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
   if (i0 < count)
-    SampleLobeLanes<__m128, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
-#elif defined(__SSE2__)
+    SampleLobeLanes<simd::Float4, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
+#elif defined(ADAPTRACE_SIMD_4)
   for (int i0 = 0; i0 < count; i0 += 4)
-    SampleLobeLanes<__m128, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
+    SampleLobeLanes<simd::Float4, kOneLobe>(frame_of, inverse_power_of, u, i0, count, directions);
 #else
   for (int i = 0; i < count; ++i) {
     const float cos_alpha = std::pow(u[i].x, inverse_power_of(i));
