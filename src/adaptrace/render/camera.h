@@ -25,8 +25,7 @@ class Camera {
     GenerateRay(sample, ray);
     return ray;
   }
-  // The same, written in place: camera rays are made in batches, and copying a returned ray
-  // into the batch cost a store-forwarding stall per ray. Inline for the pinhole.
+  // The same, written in place (camera rays are made in batches). Inline for the pinhole.
   void GenerateRay(const CameraSample& sample, Ray& ray) const {
     if (aperture_radius_ > 0) return ThinLensRays(&sample, 1, &ray);
     const float ndc_x = 2.0f * sample.film.x / static_cast<float>(width_) - 1.0f;
@@ -48,9 +47,9 @@ class Camera {
   int height() const { return height_; }
 
  private:
-  // Rays through the lens samples that meet the pinhole rays of the film samples in focus.
-  // Four at a time in SSE: one by one, the disc map, square root and division of each ray
-  // were a tenth of a depth-of-field render. GenerateRay is one lane of it.
+  // Rays through the lens samples that meet the pinhole rays of the film samples in focus,
+  // four at a time in SIMD lanes; GenerateRay is one lane of it. Defined with the lane forms
+  // (packets/camera_lanes.cpp).
   void ThinLensRays(const CameraSample* samples, int count, Ray* rays) const;
 
   Vec3 eye_;
@@ -61,6 +60,7 @@ class Camera {
 };
 
 // Concentric (Shirley-Chiu) map from the unit square to the unit disc: keeps strata compact.
+// One lane of ThinLensRays' map (packets/camera_lanes.cpp).
 Vec2 SampleUnitDisc(Vec2 u);
 
 }  // namespace adaptrace

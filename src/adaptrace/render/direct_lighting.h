@@ -46,20 +46,7 @@ struct ShadingPoint {
   float time;  // shutter fraction of the ray that found the point
 };
 
-// The shading points of a packet's lanes as coordinate arrays: Integrator::ShadePacket makes
-// them all at once, and the hard-shadow packet reads them as vectors. Lanes that are not
-// surfaces (or past the packet's count) hold finite stand-ins and no material. Trivial, as
-// RayPacket.
-struct ShadingPacket {
-  static constexpr int kLanes = Accelerator::kPacketSize;
-  Vec3Lanes point, normal, origin, wo;  // as in ShadingPoint
-  alignas(32) float time[kLanes];
-  const Material* material[kLanes];
-
-  ShadingPoint operator[](int i) const {
-    return {point[i], normal[i], origin[i], wo[i], material[i], time[i]};
-  }
-};
+struct ShadingPacket;  // packets/shading_packet.h
 
 // Sums over shadow samples of one quad light at one point; the estimate follows from them.
 struct LightSampleSums {
@@ -78,6 +65,8 @@ struct LightSampleSums {
   }
 };
 
+// EstimatePacket and its helpers are defined with the SIMD executor in
+// packets/packet_direct_light.cpp.
 class DirectLighting {
  public:
   DirectLighting(const Scene& scene, const EffectSettings& shadows);
@@ -85,7 +74,7 @@ class DirectLighting {
   Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
   // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
   // active[i], bit for bit and count for count what Estimate gives lane by lane. With hard
-  // shadows the points go through the light's closed forms together (SSE lanes) and their
+  // shadows the points go through the light's closed forms together (SIMD lanes) and their
   // shadow rays to Embree as one packet per light; with a few uniform samples per point
   // the points' shadow rays fill packets together.
   void EstimatePacket(const ShadingPacket& sp, const bool* active, int count,

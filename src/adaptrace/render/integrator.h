@@ -19,12 +19,17 @@
 
 namespace adaptrace {
 
+struct ShadingPacket;  // packets/shading_packet.h
+
 // Where on its path a ray is.
 struct PathState {
   int depth = 0;                 // 0 = camera ray
   bool glossy_branched = false;  // a glossy surface earlier on this path already branched
 };
 
+// The packet forms (ShadePacket, TracePacket, ...) are declared here and defined with the
+// SIMD executor in packets/packet_shading.cpp: render/ calls them and includes nothing of
+// packets/ (docs/architecture.md).
 class Integrator {
  public:
   Integrator(const Scene& scene, const RenderSettings& settings);
@@ -61,7 +66,7 @@ class Integrator {
 
   // Whether shading draws random numbers from the path streams it is given: only sampled
   // soft shadows and glossy lobes do. When it does not, callers may pass any stream (deriving
-  // a stream per camera sample showed in profiles); a test checks that the image is the same.
+  // a stream per camera sample costs a hash each); a test checks that the image is the same.
   bool DrawsFromPaths() const { return draws_from_paths_; }
   // A path's stream for branch `tag` of `random`: derived when shading draws, else `random`
   // itself (for camera samples, bounces and refraction branches alike).
@@ -76,11 +81,6 @@ class Integrator {
   // met a light; true with emission + ambient and the shading point for a surface.
   bool BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance, ShadingPoint* sp,
                     Vec3* face_normal) const;
-  // BeginSurface for a packet's lanes [0, count): surface[i] says which are surfaces; their
-  // shading points and face normals are worked out together, as vectors. Returns whether any
-  // lane is a surface.
-  bool BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
-                     ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const;
   // The radiance of the area light `hit` is: from its front only.
   Rgb SeenLight(const Ray& ray, const SurfaceHit& hit) const;
   // Adds reflection or refraction leaving the surface, once direct light is done.
@@ -97,6 +97,21 @@ class Integrator {
   bool Reflects(const Material& m, const PathState& state) const;
   bool ReflectsGlossy(const Material& m) const;
   bool MirrorReflects(const Material& m, const PathState& state) const;
+  Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+             const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  // Whether a surface of material `m` met at `state` reflects one glossy ray, the path's
+  // continuation, rather than branching or stopping: the path already branched at a glossy
+  // point (and the surface is glossy, opaque and within max_depth).
+  bool GlossyContinues(const Material& m, const PathState& state) const;
+  Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
+                 const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+
+  // The packet forms of the above (packets/packet_shading.cpp).
+  // BeginSurface for a packet's lanes [0, count): surface[i] says which are surfaces; their
+  // shading points and face normals are worked out together, as vectors. Returns whether any
+  // lane is a surface.
+  bool BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
+                     ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const;
   // The mirror rays of a packet's lanes lanes[0, count) (MirrorReflects), traced as a packet
   // of their own; each lane's colour gains kr times what its ray sees. Reflection's lone ray
   // goes through the packet query too, so a pixel gets the same bits whether or not its
@@ -104,12 +119,6 @@ class Integrator {
   void TraceMirrorBounces(const Ray* rays, const ShadingPacket& sp, const Vec3Lanes& face_normal,
                           const int* lanes, int count, const RandomStream* paths,
                           PixelCounts* const* counts, const PathState& state, Rgb* colours) const;
-  Rgb Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
-             const PathState& state, const RandomStream& random, PixelCounts& counts) const;
-  // Whether a surface of material `m` met at `state` reflects one glossy ray, the path's
-  // continuation, rather than branching or stopping: the path already branched at a glossy
-  // point (and the surface is glossy, opaque and within max_depth).
-  bool GlossyContinues(const Material& m, const PathState& state) const;
   // The continuations of a packet's lanes lanes[0, count) (GlossyContinues), traced as a
   // packet of their own; each lane's colour gains kr times what its ray sees. The points and
   // face normals are a packet's (ShadingPacket, Vec3Lanes) or arrays (ShadingPoint, Vec3).
@@ -118,8 +127,24 @@ class Integrator {
                                 const int* lanes, int count, const RandomStream* paths,
                                 PixelCounts* const* counts, const PathState& state,
                                 Rgb* colours) const;
-  Rgb Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
-                 const PathState& state, const RandomStream& random, PixelCounts& counts) const;
+  // A point's glossy lobe: its axis, Phong exponent and the stream of its samples.
+  struct GlossyLobe {
+    Vec3 mirror;
+    float exponent;
+    RandomStream lobe;
+  };
+  // Glossy's rays along lobe samples [begin, end) (at most kMaxSortedLobeSamples), what they
+  // see into colours[0, end - begin): ray k continues on path stream kGlossyPath + k. A
+  // point's lobe samples leave one origin, so they are traced and shaded as packets, each of
+  // samples that lie close together in the lobe (SortLobeSamples).
+  void TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& sp, const Vec3& face_normal,
+                        float time, const PathState& state, const RandomStream& random, int begin,
+                        int end, PixelCounts& counts, Rgb* colours) const;
+  // Glossy deeper on a path that already branched: the one continuation ray, traced as a
+  // lane of TraceGlossyContinuations would be; kr times what it sees.
+  Rgb TraceGlossyContinuation(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
+                              const PathState& state, const RandomStream& random,
+                              PixelCounts& counts) const;
 
   // Packets of glossy continuations stop at this depth and go on lane by lane: each level
   // of a packet's recursion holds a few kilobytes of stack, and max_depth may be 1000.

@@ -3,6 +3,7 @@
 // Shadow rays then only estimate visibility, which the penumbra methods rely on.
 
 #include <adaptrace/scene/scene_description.h>
+#include <adaptrace/util/lane_math.h>
 
 #include <array>
 
@@ -15,7 +16,7 @@ struct QuadLightCorners {
   explicit QuadLightCorners(const QuadLight& light);
   Vec3 corner(int i) const { return {x[i], y[i], z[i]}; }
 
-  alignas(16) std::array<float, 4> x, y, z;  // one coordinate per array, for SSE
+  alignas(16) std::array<float, 4> x, y, z;  // one coordinate per array, for four lanes
   Vec3 normal;                               // edge_u x edge_v
   Vec3 unit_normal;                          // the same, normalised
   float area;
@@ -28,13 +29,30 @@ struct QuadLightCorners {
 Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n);
 // The same at `count` points given as coordinate arrays (p = (px, py, pz), n likewise),
-// four at a time across SSE lanes: bit for bit what QuadLightIrradiance gives each point.
+// four or eight at a time across SIMD lanes: bit for bit what QuadLightIrradiance gives each
+// point. Defined with the lane forms (packets/quad_light_lanes.cpp).
 void QuadLightIrradiancePacket(const QuadLightCorners& light, int count, const float* px,
                                const float* py, const float* pz, const float* nx, const float* ny,
                                const float* nz, Rgb* irradiance);
 
+// QuadLightIrradiance's usual case, the light wholly above p's horizon, its four edges in
+// four SIMD lanes: Lambert's sum, or false where that case does not apply (or the build has
+// no lanes). Defined with the lane forms (packets/quad_light_lanes.cpp).
+bool QuadFormFactorSumQuick(const QuadLightCorners& light, const Vec3& p, const Vec3& n,
+                            float* sum);
+
 // Whether any of the light can shine on p: p is in front of it and some corner is above
-// p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false.
+// p's horizon. Cheap; QuadLightIrradiance is zero exactly when this is false. F is float
+// (the result a bool), or lanes of many points (a lane mask).
+template <class F>
+inline auto QuadLightReachesAt(const QuadLightCorners& light, F px, F py, F pz, F nx, F ny, F nz) {
+  const auto above = [&](int i) {
+    return Dot3(F(light.x[i]) - px, F(light.y[i]) - py, F(light.z[i]) - pz, nx, ny, nz) > F(0.0f);
+  };
+  const F front = Dot3(px - F(light.x[0]), py - F(light.y[0]), pz - F(light.z[0]),
+                       F(light.normal.x), F(light.normal.y), F(light.normal.z));
+  return And(front > F(0.0f), Or(Or(above(0), above(1)), Or(above(2), above(3))));
+}
 bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
 

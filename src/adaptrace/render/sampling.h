@@ -27,9 +27,9 @@ float GlossyExponent(float roughness);
 // A direction around `axis` (unit) with density proportional to cos^exponent of the angle
 // to it: the normalised Phong lobe, importance-sampled.
 Vec3 SamplePhongLobe(const Vec3& axis, float exponent, Vec2 u);
-// The same for `count` samples around one axis: directions[i] from u[i]. Four at a time in
-// SSE, where libm's powf and sincosf were a fifth of a glossy render; SamplePhongLobe is
-// one lane of it, so the two give the same bits.
+// The same for `count` samples around one axis: directions[i] from u[i], four or eight at a
+// time in SIMD lanes; SamplePhongLobe is one lane of it, so the two give the same bits.
+// These and SortLobeSamples are defined with the lane forms (packets/lobe_packets.cpp).
 void SamplePhongLobes(const Vec3& axis, float exponent, const Vec2* u, int count, Vec3* directions);
 // Sample i around axes[i] with exponents[i]: lanes with lobes of their own (a packet's
 // glossy paths), each with the bits SamplePhongLobe gives it.
