@@ -94,6 +94,19 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # The renderer library: everything the CLI, the tests and the benchmarks share.
 file(GLOB_RECURSE ADAPTRACE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/adaptrace/*.cpp)
+# The report's CSS and JavaScript (src/adaptrace/report/assets/) are compiled in: each file
+# becomes a generated .cpp holding its bytes (cmake/embed_asset.cmake; names in assets.h).
+file(GLOB ADAPTRACE_ASSETS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/adaptrace/report/assets/*)
+foreach(asset IN LISTS ADAPTRACE_ASSETS)
+  get_filename_component(asset_name ${asset} NAME)
+  set(asset_source ${CMAKE_BINARY_DIR}/generated/assets/${asset_name}.cpp)
+  add_custom_command(OUTPUT ${asset_source}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${asset} -DOUTPUT=${asset_source}
+            -P ${CMAKE_SOURCE_DIR}/cmake/embed_asset.cmake
+    DEPENDS ${asset} ${CMAKE_SOURCE_DIR}/cmake/embed_asset.cmake
+    COMMENT "Embedding ${asset_name}" VERBATIM)
+  list(APPEND ADAPTRACE_SOURCES ${asset_source})
+endforeach()
 add_library(adaptrace_core STATIC ${ADAPTRACE_SOURCES})
 target_include_directories(adaptrace_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(adaptrace_core

@@ -5,6 +5,8 @@
 
 #include <adaptrace/render/film.h>
 #include <adaptrace/report/compare_report.h>
+#include <adaptrace/report/compare_results.h>
+#include <adaptrace/report/figures_gallery.h>
 #include <adaptrace/scene/builtin_scenes.h>
 #include <adaptrace/scene/paper_figures.h>
 #include <adaptrace/scene/scene_source.h>

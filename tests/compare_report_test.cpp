@@ -2,7 +2,9 @@
 // report's files, its JSON/CSV/HTML agree, the reference is cached and reused, bad names
 // fail cleanly with nothing written.
 
+#include <adaptrace/report/assets.h>
 #include <adaptrace/report/compare_report.h>
+#include <adaptrace/report/figures_gallery.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
@@ -361,6 +363,25 @@ TEST(CompareProgress, EtaFollowsTheCostOfWhatIsLeft) {
   settings.aa = {Method::kUniform, 16, 0};
   settings.shadows = {Method::kTpm, 40, 0.01f};
   EXPECT_DOUBLE_EQ(EstimatedCost(settings), 16 * 3);
+}
+
+// The build embeds each asset byte for byte (cmake/embed_asset.cmake), and the page and the
+// gallery carry them.
+TEST(ReportAssets, EmbeddedBytesAreTheFilesBytes) {
+  const auto assets_folder =
+      std::filesystem::path(ADAPTRACE_TEST_DATA).parent_path().parent_path() / "src" / "adaptrace" /
+      "report" / "assets";
+  const std::pair<std::string_view, const char*> embedded[] = {
+      {assets::kReportCss, "report.css"},
+      {assets::kReportJs, "report.js"},
+      {assets::kGalleryCss, "gallery.css"}};
+  for (const auto& [bytes, file] : embedded) {
+    const std::string text = ReadText(assets_folder / file);
+    EXPECT_FALSE(text.empty()) << file;
+    EXPECT_EQ(std::string(bytes), text) << file;
+    EXPECT_EQ(bytes.data()[bytes.size()], '\0') << file;
+  }
+  EXPECT_NE(GalleryHtml({}, 1).find(std::string(assets::kGalleryCss)), std::string::npos);
 }
 
 }  // namespace
