@@ -61,6 +61,8 @@ void RunCompare(const CompareArguments& args) {
   CompareJob job;
   job.scene = args.scene;
   job.plan = PlanComparison(description.render, request);
+  // A scene with nothing for the effect to sample would give a report of identical images.
+  CheckComparedEffectsHavePoints(description, job.plan);
   CheckMemory(
       EstimateComparison(description, description.render, static_cast<int>(job.plan.runs.size())),
       description.name);

@@ -179,6 +179,7 @@ void RunFigures(const FiguresArguments& args) {
     request.methods = spec.methods;
     request.eps = spec.eps;
     job.plan = PlanComparison(job.description.render, request);
+    CheckComparedEffectsHavePoints(job.description, job.plan);
     // The figures run one after the other: each must fit on its own.
     CheckMemory(EstimateComparison(job.description, job.description.render,
                                    static_cast<int>(job.plan.runs.size())),

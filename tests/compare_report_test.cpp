@@ -5,10 +5,12 @@
 #include <adaptrace/report/assets.h>
 #include <adaptrace/report/compare_report.h>
 #include <adaptrace/report/figures_gallery.h>
+#include <adaptrace/scene/builtin_scenes.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.h"
@@ -239,6 +241,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadCompare{"combination_off", "compare builtin:fig5 --effect aa+shadows",
                    "aa is off (none) in this scene"},
         BadCompare{"unknown_scene", "compare builtin:nope --effect aa", "no such built-in scene"},
+        // Effects the scene gives nothing to sample: every run would be the same image.
+        BadCompare{"glossy_without_glossy_points", "compare builtin:fig5 --effect glossy",
+                   "adaptrace: error: --effect glossy: builtin:fig5 has nothing for glossy "
+                   "reflection to sample: "
+                   "no object has a rough reflective material"},
+        BadCompare{"motion_without_moving_objects", "compare builtin:fig5 --effect motion",
+                   "--effect motion: builtin:fig5 has nothing for motion blur to sample: no "
+                   "object moves"},
+        BadCompare{"dof_with_a_pinhole", "compare builtin:fig5 --effect dof",
+                   "has nothing for depth of field to sample: its camera is a pinhole"},
+        BadCompare{"combination_without_glossy_points",
+                   "compare builtin:fig5 --effect aa+glossy --methods tum,adaptive",
+                   "--effect aa+glossy: builtin:fig5 has nothing for glossy reflection"},
         BadCompare{"figures_only", "figures --only fig4", "--only: no paper figure \"fig4\""}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -281,7 +296,74 @@ TEST(FiguresCli, WritesAGalleryLinkingEachFiguresComparison) {
   EXPECT_GT(marked, 0) << "some pixels were antialiased or glossied";
 }
 
+TEST(CompareCli, ShadowsOfASceneWithoutAQuadLightAreRefused) {
+  const auto folder = FreshFolder("compare_no_quad_light");
+  const auto scene = folder / "scene.json";
+  std::ofstream(scene) << R"({"lights": [{"type": "point", "position": [0, 4, 0]}],
+    "objects": [{"type": "sphere", "center": [0, 1, 0], "radius": 1}]})";
+  const auto out = folder / "report";
+  const auto run =
+      RunCli("compare '" + scene.string() +
+                 "' --effect shadows --width 8 --height 6 --no-cache --out '" + out.string() + "'",
+             folder);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.err.rfind("adaptrace: error: --effect shadows: ", 0), 0u) << run.err;
+  EXPECT_EQ(Count(run.err, "error:"), 1) << run.err;
+  EXPECT_NE(run.err.find("has nothing for soft shadows to sample: it has no quad light"),
+            std::string::npos)
+      << run.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // ---- planning ----------------------------------------------------------------------------
+
+TEST(ComparePoints, EachPaperFigureHasPointsForWhatItCompares) {
+  const std::pair<const char*, Effect> figures[] = {
+      {"fig3", Effect::kAa},     {"fig5", Effect::kShadows}, {"fig7", Effect::kGlossy},
+      {"fig8", Effect::kMotion}, {"fig11", Effect::kGlossy}, {"fig12", Effect::kShadows}};
+  for (const auto& [name, effect] : figures)
+    EXPECT_EQ(WhyEffectHasNoPoints(MakeBuiltinScene(name), effect), "") << name;
+  EXPECT_EQ(WhyEffectHasNoPoints(MakeBuiltinScene("fig5"), Effect::kAa), "");
+}
+
+TEST(ComparePoints, EachEffectNeedsWhatItSamples) {
+  SceneDescription scene;
+  scene.name = "test";
+  const int plain = scene.AddMaterial({.name = "plain"});
+  scene.spheres.push_back({{0, 1, 0}, 1, plain});
+  scene.point_lights.push_back({{0, 4, 0}});
+  scene.camera.aperture_radius = 0;
+  for (Effect e : {Effect::kShadows, Effect::kGlossy, Effect::kMotion, Effect::kDof})
+    EXPECT_NE(WhyEffectHasNoPoints(scene, e), "") << EffectName(e);
+
+  scene.quad_lights.push_back({{-1, 3, -1}, {2, 0, 0}, {0, 0, 2}});
+  EXPECT_EQ(WhyEffectHasNoPoints(scene, Effect::kShadows), "");
+
+  // Glossy needs a rough mirror that some object uses, opaque, and a reflection depth.
+  const int rough =
+      scene.AddMaterial({.name = "rough", .reflective = Rgb(0.5f), .roughness = 0.2f});
+  EXPECT_NE(WhyEffectHasNoPoints(scene, Effect::kGlossy), "") << "no object uses it";
+  scene.quads.push_back({{-2, 0, -2}, {4, 0, 0}, {0, 0, 4}, rough});
+  EXPECT_EQ(WhyEffectHasNoPoints(scene, Effect::kGlossy), "");
+  scene.max_depth = 0;
+  EXPECT_NE(WhyEffectHasNoPoints(scene, Effect::kGlossy).find("max_depth"), std::string::npos);
+  scene.max_depth = 5;
+  scene.materials[rough].transmissive = Rgb(1.0f);
+  EXPECT_NE(WhyEffectHasNoPoints(scene, Effect::kGlossy), "") << "glass refracts instead";
+  scene.materials[rough].transmissive = Rgb(0.0f);
+  scene.materials[rough].roughness = 0;
+  EXPECT_NE(WhyEffectHasNoPoints(scene, Effect::kGlossy), "") << "a perfect mirror";
+
+  // Motion needs something moving during an open shutter.
+  scene.meshes.push_back(
+      {"moving", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {}, {{0, 1, 2}}, plain, Vec3(0.5f, 0, 0)});
+  EXPECT_EQ(WhyEffectHasNoPoints(scene, Effect::kMotion), "");
+  scene.camera.shutter_close = scene.camera.shutter_open;
+  EXPECT_NE(WhyEffectHasNoPoints(scene, Effect::kMotion).find("shutter"), std::string::npos);
+
+  scene.camera.aperture_radius = 0.05f;
+  EXPECT_EQ(WhyEffectHasNoPoints(scene, Effect::kDof), "");
+}
 
 TEST(ComparePlan, DefaultMethodsInThePapersOrderWithItsCaptions) {
   RenderSettings scene;

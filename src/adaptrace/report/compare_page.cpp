@@ -240,8 +240,8 @@ std::string CompareReportHtml(const CompareReport& report) {
     else
       legend = CombinedMapCaption(report.plan.effects[0], report.plan.effects[1]);
     html +=
-        fmt::format("<p class=\"caption\">{}{}</p>\n", HtmlEscape(legend),
-                    report.heatmap_caption.empty() ? "" : " " + HtmlEscape(report.heatmap_caption));
+        fmt::format("<p class=\"caption\">{}{}{}</p>\n", HtmlEscape(legend),
+                    report.heatmap_caption.empty() ? "" : " ", HtmlEscape(report.heatmap_caption));
   }
   html += FigureGrid(heatmaps, all, width, height);
 

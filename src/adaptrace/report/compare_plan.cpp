@@ -1,6 +1,7 @@
 #include <adaptrace/report/captions.h>
 #include <adaptrace/report/compare_plan.h>
 #include <adaptrace/util/errors.h>
+#include <adaptrace/util/vecmath.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -260,6 +261,74 @@ std::string EffectsTitle(const ComparePlan& plan) {
   std::vector<std::string> names;
   for (Effect e : plan.effects) names.push_back(EffectTitle(e));
   return fmt::format("{}", fmt::join(names, " + "));
+}
+
+namespace {
+
+bool Moves(const Vec3& velocity) { return velocity.x != 0 || velocity.y != 0 || velocity.z != 0; }
+
+// The materials some shape uses (materials no shape names make no points).
+std::vector<bool> UsedMaterials(const SceneDescription& scene) {
+  std::vector<bool> used(scene.materials.size(), false);
+  const auto use = [&](int material) {
+    if (material >= 0 && static_cast<size_t>(material) < used.size()) used[material] = true;
+  };
+  for (const Sphere& s : scene.spheres) use(s.material);
+  for (const Quad& q : scene.quads) use(q.material);
+  for (const TriangleMesh& m : scene.meshes) use(m.material);
+  return used;
+}
+
+}  // namespace
+
+std::string WhyEffectHasNoPoints(const SceneDescription& scene, Effect effect) {
+  switch (effect) {
+    case Effect::kAa:
+      return "";  // every pixel is a point
+    case Effect::kShadows:
+      if (scene.quad_lights.empty())
+        return "it has no quad light (soft shadows come from area lights; point lights cast "
+               "hard shadows only)";
+      return "";
+    case Effect::kGlossy: {
+      if (scene.max_depth < 1) return "its max_depth is 0, so nothing is reflected";
+      const std::vector<bool> used = UsedMaterials(scene);
+      for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        if (used[i] && m.roughness > 0 && MaxComponent(m.reflective) > 0 &&
+            !(MaxComponent(m.transmissive) > 0))
+          return "";
+      }
+      return "no object has a rough reflective material (reflective > 0 and roughness > 0, "
+             "not transmissive)";
+    }
+    case Effect::kMotion: {
+      if (scene.camera.shutter_close == scene.camera.shutter_open)
+        return "its shutter opens and closes at the same time";
+      const bool moving = std::any_of(scene.spheres.begin(), scene.spheres.end(),
+                                      [](const Sphere& s) { return Moves(s.velocity); }) ||
+                          std::any_of(scene.quads.begin(), scene.quads.end(),
+                                      [](const Quad& q) { return Moves(q.velocity); }) ||
+                          std::any_of(scene.meshes.begin(), scene.meshes.end(),
+                                      [](const TriangleMesh& m) { return Moves(m.velocity); });
+      return moving ? "" : "no object moves (every velocity is 0)";
+    }
+    case Effect::kDof:
+      return scene.camera.aperture_radius > 0 ? "" : "its camera is a pinhole (aperture 0)";
+  }
+  return "";
+}
+
+void CheckComparedEffectsHavePoints(const SceneDescription& scene, const ComparePlan& plan) {
+  for (Effect e : plan.effects) {
+    const std::string why = WhyEffectHasNoPoints(scene, e);
+    if (!why.empty())
+      // main prints an InputError without a location as it is: the prefix is the message's.
+      throw InputError(fmt::format(
+          "adaptrace: error: --effect {}: {} has nothing for {} to sample: {}; every run would "
+          "render the same image, so there is nothing to compare",
+          EffectsName(plan), scene.name, EffectTitle(e), why));
+  }
 }
 
 }  // namespace adaptrace

@@ -5,6 +5,7 @@
 
 #include <adaptrace/report/method_comparison.h>
 #include <adaptrace/scene/render_settings.h>
+#include <adaptrace/scene/scene_description.h>
 
 #include <optional>
 #include <string>
@@ -68,5 +69,16 @@ std::string ReferenceDescription(const ComparePlan& plan, int rays);
 // ("antialiasing + glossy reflection").
 std::string EffectsName(const ComparePlan& plan);
 std::string EffectsTitle(const ComparePlan& plan);
+
+// Why `scene` gives `effect` nothing to sample, so that every method of it renders the same
+// image (empty when it has something): no quad light for shadows, no rough reflective
+// material on an object (or max_depth 0) for glossy, nothing moving (or a shutter of no
+// time) for motion, a pinhole camera for dof. Decided from the description, which knows
+// for certain when no point can exist; aa always has its pixels.
+std::string WhyEffectHasNoPoints(const SceneDescription& scene, Effect effect);
+
+// Throws InputError ("adaptrace: error: --effect glossy: builtin:fig5 has nothing for glossy
+// reflection to sample: ...") when a compared effect of `plan` has no points in `scene`.
+void CheckComparedEffectsHavePoints(const SceneDescription& scene, const ComparePlan& plan);
 
 }  // namespace adaptrace
