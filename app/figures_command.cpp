@@ -195,7 +195,7 @@ void RunFigures(const FiguresArguments& args) {
     job.heatmap_caption = spec.heatmap_caption;
     jobs.push_back(std::move(job));
   }
-  PrepareReportFolder(out);
+  PrepareGalleryFolder(out);
   for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
 
   RenderOptions options;

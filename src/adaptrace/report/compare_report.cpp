@@ -4,6 +4,7 @@
 #include <adaptrace/report/compare_results.h>
 #include <adaptrace/report/heatmaps.h>
 #include <adaptrace/report/report_format.h>
+#include <adaptrace/report/staged_folder.h>
 #include <adaptrace/report/stats.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
@@ -26,12 +27,16 @@ std::filesystem::path DefaultReferenceCache(const std::filesystem::path& out) {
 }
 
 void PrepareReportFolder(const std::filesystem::path& dir) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir))
-    throw InputError(fmt::format("--out {}: cannot create the folder{}", dir.string(),
-                                 error ? ": " + error.message() : ""));
-  CheckWritable(dir / "index.html");
+  // A staging folder made and removed again: the parent folders exist, the report can be
+  // written beside its place and moved there.
+  try {
+    const StagedFolder probe(dir);
+    CheckWritable(probe.path() / "index.html");
+    std::error_code error;
+    if (std::filesystem::is_directory(dir, error)) CheckWritable(dir / "index.html");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("adaptrace: error: --out: {}", e.what()));
+  }
 }
 
 std::string CompareSummaryText(const CompareReport& report, const std::filesystem::path& dir) {
@@ -186,21 +191,35 @@ Image CompareHeatmap(const CompareReport& report, size_t run) {
 void WriteCompareReport(const std::filesystem::path& dir, const CompareReport& report) {
   if (report.results.size() != report.plan.runs.size())
     throw std::logic_error("WriteCompareReport: one result per planned run expected");
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) throw InputError(fmt::format("cannot create {}: {}", dir.string(), error.message()));
-  for (size_t i = 0; i < report.results.size(); ++i) {
-    const PlannedRun& run = report.plan.runs[i];
-    WritePng(dir / RunImageFile(run), report.results[i].image);
-    WritePng(dir / RunHeatmapFile(run), CompareHeatmap(report, i));
+  StagedFolder staged(dir);
+  const std::filesystem::path& to = staged.path();
+  try {
+    for (size_t i = 0; i < report.results.size(); ++i) {
+      const PlannedRun& run = report.plan.runs[i];
+      WritePng(to / RunImageFile(run), report.results[i].image);
+      WritePng(to / RunHeatmapFile(run), CompareHeatmap(report, i));
+    }
+    if (report.plan.layout == CompareLayout::kCombination && !report.results.empty())
+      WritePng(to / kCombinedHeatmapFile, CompareHeatmap(report, report.results.size() - 1));
+    WritePng(to / "reference.png", report.reference.image);
+    WriteExr(to / "reference.exr", report.reference.image);
+    WriteFileAtomically(to / "results.json", CompareResultsJson(report).dump(2) + "\n");
+    WriteFileAtomically(to / "results.csv", CompareResultsCsv(report));
+    WriteFileAtomically(to / "index.html", CompareReportHtml(report));
+  } catch (const InputError& e) {
+    // The file as the user knows it (DIR/reference.exr), not its staging folder's name.
+    std::string why = e.what();
+    const std::string staging = to.string(),
+                      target = (dir.has_filename() ? dir : dir.parent_path()).string();
+    for (size_t at = why.find(staging); at != std::string::npos;
+         at = why.find(staging, at + target.size()))
+      why.replace(at, staging.size(), target);
+    throw InputError(fmt::format(
+        "adaptrace: error: {}; no report was written to {} (an older report there is left as "
+        "it was)",
+        why, target));
   }
-  if (report.plan.layout == CompareLayout::kCombination && !report.results.empty())
-    WritePng(dir / kCombinedHeatmapFile, CompareHeatmap(report, report.results.size() - 1));
-  WritePng(dir / "reference.png", report.reference.image);
-  WriteExr(dir / "reference.exr", report.reference.image);
-  WriteFileAtomically(dir / "results.json", CompareResultsJson(report).dump(2) + "\n");
-  WriteFileAtomically(dir / "results.csv", CompareResultsCsv(report));
-  WriteFileAtomically(dir / "index.html", CompareReportHtml(report));
+  staged.Commit();
 }
 
 }  // namespace adaptrace

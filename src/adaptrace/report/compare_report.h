@@ -78,15 +78,19 @@ inline constexpr const char* kCombinedHeatmapFile = "d-combined-heatmap.png";
 // The combination's (d): the letter after the runs.
 std::string CombinedLetter(const CompareReport& report);
 
-// Writes every file of the report into `dir` (created if missing). Files are written
-// atomically; an existing report there is overwritten.
+// Writes every file of the report into a staging folder beside `dir` and moves them into
+// `dir` at the end (StagedFolder): on any failure (InputError naming the file) nothing of
+// the new report is left and an older report in `dir` is untouched. An older report's
+// files are replaced, other files in `dir` left alone.
 void WriteCompareReport(const std::filesystem::path& dir, const CompareReport& report);
 
 // Where references are cached unless --cache says otherwise: $XDG_CACHE_HOME/adaptrace,
 // else $HOME/.cache/adaptrace, else (no home) `out`/../.adaptrace-cache.
 std::filesystem::path DefaultReferenceCache(const std::filesystem::path& out);
 
-// Creates the report folder and checks a file can be written there; InputError otherwise.
+// Checks, before anything is rendered, that a report can be written to `dir`: creates its
+// parent folders (not `dir` itself) and makes and removes a staging folder beside it;
+// InputError otherwise.
 void PrepareReportFolder(const std::filesystem::path& dir);
 
 // What a finished comparison prints on stdout: where the reference came from, one line

@@ -3,6 +3,7 @@
 #include <adaptrace/report/report_format.h>
 #include <adaptrace/report/stats.h>
 #include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 
@@ -11,6 +12,15 @@ namespace adaptrace {
 namespace {
 using Json = nlohmann::ordered_json;
 }  // namespace
+
+void PrepareGalleryFolder(const std::filesystem::path& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir))
+    throw InputError(fmt::format("--out {}: cannot create the folder{}", dir.string(),
+                                 error ? ": " + error.message() : ""));
+  CheckWritable(dir / "index.html");
+}
 
 std::string GalleryHtml(const std::vector<GalleryEntry>& entries, double seconds) {
   std::string html = fmt::format(

@@ -18,6 +18,10 @@ struct GalleryEntry {
   nlohmann::ordered_json summary;  // the report's results.json
 };
 
+// Creates the gallery's folder (the figures' reports go inside it) and checks a file can be
+// written there; InputError otherwise.
+void PrepareGalleryFolder(const std::filesystem::path& dir);
+
 std::string GalleryHtml(const std::vector<GalleryEntry>& entries, double seconds);
 void WriteGallery(const std::filesystem::path& dir, const std::vector<GalleryEntry>& entries,
                   double seconds);
