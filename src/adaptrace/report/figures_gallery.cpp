@@ -1,6 +1,7 @@
 #include <adaptrace/report/assets.h>
 #include <adaptrace/report/figures_gallery.h>
 #include <adaptrace/report/report_format.h>
+#include <adaptrace/report/staged_folder.h>
 #include <adaptrace/report/stats.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
@@ -64,9 +65,6 @@ std::string GalleryHtml(const std::vector<GalleryEntry>& entries, double seconds
 
 void WriteGallery(const std::filesystem::path& dir, const std::vector<GalleryEntry>& entries,
                   double seconds) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) throw InputError(fmt::format("cannot create {}: {}", dir.string(), error.message()));
   Json json;
   json["time_s"] = seconds;
   Json figures = Json::array();
@@ -78,8 +76,12 @@ void WriteGallery(const std::filesystem::path& dir, const std::vector<GalleryEnt
                        {"thumbnail", e.thumbnail},
                        {"results", e.summary}});
   json["figures"] = figures;
-  WriteFileAtomically(dir / "figures.json", json.dump(2) + "\n");
-  WriteFileAtomically(dir / "index.html", GalleryHtml(entries, seconds));
+  // Both files or neither: staged beside the gallery, then renamed over the older ones (the
+  // figures' folders in `dir` are left alone).
+  StagedFolder staged(dir);
+  WriteFileAtomically(staged.path() / "figures.json", json.dump(2) + "\n");
+  WriteFileAtomically(staged.path() / "index.html", GalleryHtml(entries, seconds));
+  staged.Commit();
 }
 
 }  // namespace adaptrace

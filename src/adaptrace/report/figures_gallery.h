@@ -23,6 +23,7 @@ struct GalleryEntry {
 void PrepareGalleryFolder(const std::filesystem::path& dir);
 
 std::string GalleryHtml(const std::vector<GalleryEntry>& entries, double seconds);
+// Writes DIR/index.html and DIR/figures.json together (StagedFolder): both or neither.
 void WriteGallery(const std::filesystem::path& dir, const std::vector<GalleryEntry>& entries,
                   double seconds);
 
