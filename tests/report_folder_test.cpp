@@ -53,6 +53,15 @@ TEST(StagedFolder, NothingAppearsBeforeCommitThenTheWholeFolderAtOnce) {
   EXPECT_EQ(Contents(target),
             (std::map<std::string, std::string>{{"a.png", "png"}, {"index.html", "new page"}}));
   EXPECT_TRUE(Hidden(folder).empty());
+
+  // An empty folder is replaced the same way.
+  fs::create_directories(folder / "empty");
+  StagedFolder again(folder / "empty");
+  WriteText(again.path() / "index.html", "page");
+  again.Commit();
+  EXPECT_EQ(Contents(folder / "empty"),
+            (std::map<std::string, std::string>{{"index.html", "page"}}));
+  EXPECT_TRUE(Hidden(folder).empty());
 }
 
 TEST(StagedFolder, AnOlderReportsFilesAreReplacedAndOtherFilesKept) {
