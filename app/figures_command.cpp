@@ -5,6 +5,8 @@
 
 #include <adaptrace/render/film.h>
 #include <adaptrace/report/compare_report.h>
+#include <adaptrace/report/compare_results.h>
+#include <adaptrace/report/figures_gallery.h>
 #include <adaptrace/scene/builtin_scenes.h>
 #include <adaptrace/scene/paper_figures.h>
 #include <adaptrace/scene/scene_source.h>
@@ -177,6 +179,7 @@ void RunFigures(const FiguresArguments& args) {
     request.methods = spec.methods;
     request.eps = spec.eps;
     job.plan = PlanComparison(job.description.render, request);
+    CheckComparedEffectsHavePoints(job.description, job.plan);
     // The figures run one after the other: each must fit on its own.
     CheckMemory(EstimateComparison(job.description, job.description.render,
                                    static_cast<int>(job.plan.runs.size())),
@@ -192,7 +195,7 @@ void RunFigures(const FiguresArguments& args) {
     job.heatmap_caption = spec.heatmap_caption;
     jobs.push_back(std::move(job));
   }
-  PrepareReportFolder(out);
+  PrepareGalleryFolder(out);
   for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
 
   RenderOptions options;
