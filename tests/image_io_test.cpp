@@ -204,9 +204,9 @@ TEST(ImageWriting, MissingFolderThrowsAndLeavesNothing) {
   EXPECT_TRUE(dir.Entries().empty());
 }
 
-TEST(ImageWriting, FailedRenameRemovesTheTemporaryFile) {
+TEST(ImageWriting, AFolderInTheWayIsRefusedAndLeftAlone) {
   ScratchDir dir;
-  // A non-empty folder where the file should go: rename() fails after the data is written.
+  // A non-empty folder where the file should go.
   const fs::path path = dir.path() / "taken.png";
   fs::create_directories(path / "inside");
   const std::string message = ErrorOf([&] { WritePng(path, TestImage(4, 4)); });

@@ -1,11 +1,5 @@
 #include <adaptrace/report/stats.h>
-#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cstring>
-#include <fstream>
 
 namespace adaptrace {
 
@@ -84,31 +78,6 @@ std::string RenderSummary(const RenderOptions& options, const RenderResult& resu
         result.effect_seconds.SelfPerThread(e, result.threads));
   }
   return summary;
-}
-
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  static std::atomic<unsigned> counter{0};
-  const std::filesystem::path temp =
-      path.parent_path() /
-      fmt::format(".{}.tmp-{}-{}", path.filename().string(), getpid(), counter++);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw InputError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw InputError(fmt::format("cannot write {}: write failed", path.string()));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temp, path, error);
-  if (error) {
-    std::filesystem::remove(temp, error);
-    throw InputError(fmt::format("cannot write {}: {}", path.string(), error.message()));
-  }
 }
 
 }  // namespace adaptrace

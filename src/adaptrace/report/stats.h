@@ -3,6 +3,7 @@
 // from here. JSON keys are an interface (scripts read them): add, never rename.
 
 #include <adaptrace/render/renderer.h>
+#include <adaptrace/util/output_file.h>  // WriteFileAtomically, for the stats file
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -16,8 +17,5 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
 // "640x480 in 0.41 s on 2 threads: 307200 camera + 520311 shadow = 827511 rays, 2.1 Mrays/s",
 // then a line per effect that is on.
 std::string RenderSummary(const RenderOptions& options, const RenderResult& result);
-
-// Writes text to a temporary file beside `path` and renames it into place.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace adaptrace

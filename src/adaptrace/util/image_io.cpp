@@ -6,15 +6,13 @@
 #include <ImfOutputFile.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
-#include <fcntl.h>
+#include <adaptrace/util/output_file.h>
 #include <fmt/format.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <climits>
@@ -38,69 +36,6 @@ static_assert(sizeof(Rgb) == 3 * sizeof(float), "EXR slices assume packed Rgb pi
 
 [[noreturn]] void FailRead(const std::filesystem::path& path, const std::string& reason) {
   throw InputError(fmt::format("cannot read {}: {}", path.string(), reason));
-}
-
-std::filesystem::path FolderOf(const std::filesystem::path& path) {
-  return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-}
-
-// Beside the target, hidden, and unique per process and call, so that concurrent writers
-// (threads or processes) never share one.
-std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
-  static std::atomic<unsigned long> counter{0};
-  const std::string name = fmt::format(".{}.tmp-{}-{}", path.filename().string(),
-                                       static_cast<long>(::getpid()), counter.fetch_add(1));
-  return FolderOf(path) / name;
-}
-
-// Why a file cannot be created at `path`, phrased for the user; errno_value from open().
-std::string DescribeCreateFailure(const std::filesystem::path& path, int errno_value) {
-  std::error_code error;
-  const std::filesystem::path folder = FolderOf(path);
-  if (!std::filesystem::exists(folder, error)) {
-    return fmt::format("folder {} does not exist", folder.string());
-  }
-  if (!std::filesystem::is_directory(folder, error)) {
-    return fmt::format("{} is not a folder", folder.string());
-  }
-  return std::strerror(errno_value);
-}
-
-void CheckTargetName(const std::filesystem::path& path) {
-  if (!path.has_filename()) FailWrite(path, "the path names a folder, not a file");
-}
-
-int CreateExclusive(const std::filesystem::path& temporary, const std::filesystem::path& target) {
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) FailWrite(target, DescribeCreateFailure(target, errno));
-  return fd;
-}
-
-// Writes the whole file beside `path` and renames it into place; nothing is left behind on
-// failure.
-void WriteFileAtomically(const std::filesystem::path& path, const char* data, size_t size) {
-  CheckTargetName(path);
-  const std::filesystem::path temporary = TemporaryPathFor(path);
-  const int fd = CreateExclusive(temporary, path);
-  std::string failure;
-  size_t written = 0;
-  while (written < size && failure.empty()) {
-    const ssize_t n = ::write(fd, data + written, size - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) failure = std::strerror(errno);
-    if (n >= 0) written += static_cast<size_t>(n);
-  }
-  // close() can report a delayed write error (e.g. a full disk on NFS).
-  if (::close(fd) != 0 && failure.empty()) failure = std::strerror(errno);
-  if (failure.empty()) {
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (!error) return;
-    failure = error.message();
-  }
-  std::error_code ignored;
-  std::filesystem::remove(temporary, ignored);
-  FailWrite(path, failure);
 }
 
 void CheckImageShape(const std::filesystem::path& path, const Image& image) {
@@ -365,16 +300,6 @@ Image ReadImage(const std::filesystem::path& path) {
   if (extension == ".png") return ReadPng(path);
   if (extension == ".exr") return ReadExr(path);
   FailRead(path, "unsupported image format (expected .png or .exr)");
-}
-
-void CheckWritable(const std::filesystem::path& path) {
-  CheckTargetName(path);
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) FailWrite(path, "it is a folder");
-  const std::filesystem::path temporary = TemporaryPathFor(path);
-  ::close(CreateExclusive(temporary, path));
-  std::error_code ignored;
-  std::filesystem::remove(temporary, ignored);
 }
 
 }  // namespace adaptrace

@@ -1,9 +1,10 @@
 #pragma once
-// Image files in and out. Every writer writes to a temporary file beside the target and
-// renames it into place, so a failed or interrupted run never leaves a half-written file.
-// All failures throw InputError naming the file.
+// Image files in and out. Every writer encodes the whole file in memory, then hands it to
+// WriteFileAtomically (output_file.h: a regular file is replaced atomically, a device or FIFO
+// is streamed to, "-" is standard output). All failures throw InputError naming the file.
 
 #include <adaptrace/util/image.h>
+#include <adaptrace/util/output_file.h>  // CheckWritable, for the callers
 
 #include <filesystem>
 
@@ -20,9 +21,6 @@ Image ReadPng(const std::filesystem::path& path);
 Image ReadExr(const std::filesystem::path& path);
 // PNG or EXR, chosen by extension (.png / .exr, any case).
 Image ReadImage(const std::filesystem::path& path);
-
-// Fails early (before a long render) when the file cannot be created in its folder.
-void CheckWritable(const std::filesystem::path& path);
 
 // The sRGB transfer curve and its inverse, per channel.
 float LinearToSrgb(float linear);
