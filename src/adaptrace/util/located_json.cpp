@@ -219,6 +219,7 @@ class LocatedJsonBuilder {
   bool binary(Json::binary_t&) { return false; }  // JSON text has no binary values
 
   bool start_object(std::size_t) {
+    if (TooDeep()) return false;
     open_.push_back(&AddValue(LocatedValue::Object()));
     duplicate_keys_.OpenObject();
     cursor_.Advance(1);
@@ -245,6 +246,7 @@ class LocatedJsonBuilder {
     return EndContainer();
   }
   bool start_array(std::size_t) {
+    if (TooDeep()) return false;
     open_.push_back(&AddValue(LocatedValue::Array()));
     cursor_.Advance(1);
     return true;
@@ -274,6 +276,16 @@ class LocatedJsonBuilder {
     added->position_ = where;
     added->file_name_ = document_.file_name_.get();
     return *added;
+  }
+  // True (with the failure set) if one more array or object would nest deeper than the
+  // limit. nlohmann parses without recursion, but destroying the tree recurses (and so
+  // would any code walking it); the limit bounds both.
+  bool TooDeep() {
+    if (open_.size() < size_t(kMaxJsonNesting)) return false;
+    failure_ = ParseFailure{
+        cursor_.StartOfNextValueToken(),
+        fmt::format("arrays and objects nested deeper than {} levels", kMaxJsonNesting)};
+    return true;
   }
   bool AddNull() {
     AddValue(std::monostate());

@@ -101,8 +101,13 @@ class LocatedJson {
   LocatedValue root_;
 };
 
-// Parses `text`. Malformed JSON and duplicate keys in one object throw
-// InputError("file_name:line:col: error: <what is wrong>").
+// Arrays and objects nest at most this deep (a scene needs 5 levels). Deeper input is
+// refused where the first level too many opens, so that no input can exhaust the stack
+// (the tree's destructor recurses once per level).
+inline constexpr int kMaxJsonNesting = 256;
+
+// Parses `text`. Malformed JSON, nesting beyond kMaxJsonNesting and duplicate keys in one
+// object throw InputError("file_name:line:col: error: <what is wrong>").
 LocatedJson ParseLocatedJson(std::string_view text, const std::string& file_name);
 
 // ---- Checked access, for interpreting a document against a schema ---------------------
