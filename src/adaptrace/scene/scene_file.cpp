@@ -119,6 +119,24 @@ bool SpansArea(const Vec3& u, const Vec3& v) {
   return Length(Cross(u, v)) > kMinEdgeSine * Length(u) * Length(v);
 }
 
+// The shortest text that reads back as the float, "nan" whatever its sign.
+std::string FloatText(float value) {
+  return std::isnan(value) ? std::string("nan") : fmt::format("{}", value);
+}
+
+std::string DescribeVec3(const Vec3& v) {
+  return fmt::format("[{}, {}, {}]", FloatText(v.x), FloatText(v.y), FloatText(v.z));
+}
+
+// Fails at `where` unless `point` (a value derived from finite input, e.g. by a transform)
+// is finite: "<what> is [inf, 0, 0]<how>, which is not finite".
+void CheckFinite(const Vec3& point, const LocatedValue& where, std::string_view what,
+                 std::string_view how = "") {
+  if (!IsFinite(point)) {
+    where.Fail(fmt::format("{} is {}{}, which is not finite", what, DescribeVec3(point), how));
+  }
+}
+
 // ---- The scene being read --------------------------------------------------------------
 
 class SceneReader {
@@ -128,6 +146,7 @@ class SceneReader {
   }
 
   SceneDescription& scene() { return scene_; }
+  const SceneDescription& scene() const { return scene_; }
   const std::filesystem::path& base_dir() const { return base_dir_; }
 
   // The object's "material", or the default one: the material named "default" if the
@@ -202,6 +221,11 @@ void ReadCamera(const LocatedValue& value, SceneReader& reader) {
       shutter->Fail(
           fmt::format("\"shutter\" must be [open, close] with open <= close, got [{}, {}]",
                       FormatNumber(camera.shutter_open), FormatNumber(camera.shutter_close)));
+    }
+    // Moving objects are placed at open + (close - open) * t.
+    if (!std::isfinite(camera.shutter_close - camera.shutter_open)) {
+      shutter->Fail(fmt::format("\"shutter\" is open for {} - {}, which is not finite",
+                                FloatText(camera.shutter_close), FloatText(camera.shutter_open)));
     }
   }
 
@@ -330,6 +354,15 @@ struct Parallelogram {
   Vec3 corner, edge_u, edge_v;
 };
 
+// The four corners, as the accelerator builds them.
+std::array<Vec3, 4> Corners(const Parallelogram& shape) {
+  const Vec3& base = shape.corner;
+  return {base, base + shape.edge_u, base + shape.edge_u + shape.edge_v, base + shape.edge_v};
+}
+constexpr std::string_view kCornerNames[4] = {"\"corner\"", "\"corner\" + \"edge_u\"",
+                                              "\"corner\" + \"edge_u\" + \"edge_v\"",
+                                              "\"corner\" + \"edge_v\""};
+
 Parallelogram ReadParallelogram(const CheckedObject& object) {
   Parallelogram shape{ReadVec3(object.Required("corner"), "\"corner\""),
                       ReadVec3(object.Required("edge_u"), "\"edge_u\""),
@@ -337,6 +370,14 @@ Parallelogram ReadParallelogram(const CheckedObject& object) {
   if (!SpansArea(shape.edge_u, shape.edge_v)) {
     object.Fail(object.context() +
                 " is degenerate: \"edge_u\" and \"edge_v\" must be non-zero and not parallel");
+  }
+  // The renderer's normal: its length overflows for edges longer than about 4e9.
+  const Vec3 normal = Normalize(Cross(shape.edge_u, shape.edge_v));
+  if (!IsFinite(normal) || normal == Vec3(0.0f)) {
+    object.Fail(
+        fmt::format("{} normal (\"edge_u\" x \"edge_v\", normalised) is {}: the edges "
+                    "are too long for float precision",
+                    object.context(), DescribeVec3(normal)));
   }
   return shape;
 }
@@ -355,11 +396,47 @@ void ReadLights(const LocatedValue& value, SceneReader& reader) {
                  reader);
 }
 
-Vec3 ReadVelocity(const CheckedObject& object) {
-  Vec3 velocity(0.0f);
-  ReadOptional(object, "velocity", velocity, ReadVec3);
-  return velocity;
-}
+// An object's "velocity" and the points it moves: each must stay finite where the shutter's
+// open and close put it (the accelerator's two time steps; the renderer interpolates).
+class Motion {
+ public:
+  Motion(const CheckedObject& object, const SceneReader& reader)
+      : value_(object.Optional("velocity")), camera_(reader.scene().camera) {
+    if (value_) velocity_ = ReadVec3(*value_, "\"velocity\"");
+  }
+
+  const Vec3& velocity() const { return velocity_; }
+
+  // point_at(offset, i) is point i of `count` as the accelerator places it when the object
+  // has moved by `offset`; name_of(i) names it for the message.
+  template <typename PointAt, typename NameOf>
+  void Check(size_t count, PointAt point_at, NameOf name_of) const {
+    if (velocity_ == Vec3(0.0f)) return;  // the accelerator gives it no time steps
+    const float length = camera_.shutter_close - camera_.shutter_open;
+    for (int step = 0; step < 2; ++step) {
+      const float time = camera_.shutter_open + length * static_cast<float>(step);
+      const Vec3 offset = velocity_ * time;
+      for (size_t i = 0; i < count; ++i) {
+        const Vec3 moved = point_at(offset, i);
+        if (IsFinite(moved)) continue;
+        value_->Fail(fmt::format(
+            "\"velocity\" moves {} to {} at shutter {} (time {}), which is not finite", name_of(i),
+            DescribeVec3(moved), step == 0 ? "open" : "close", FloatText(time)));
+      }
+    }
+  }
+  // Points that move as they are: mesh vertices.
+  void Check(const std::vector<Vec3>& points, std::string_view noun) const {
+    Check(
+        points.size(), [&](const Vec3& offset, size_t i) { return points[i] + offset; },
+        [&](size_t i) { return fmt::format("{} {}", noun, i); });
+  }
+
+ private:
+  const LocatedValue* value_;
+  const CameraDescription& camera_;
+  Vec3 velocity_{0.0f};
+};
 
 void ReadSphere(const LocatedValue& value, SceneReader& reader) {
   const CheckedObject object(value, "sphere", {"type", "center", "radius", "material", "velocity"});
@@ -367,7 +444,21 @@ void ReadSphere(const LocatedValue& value, SceneReader& reader) {
   sphere.center = ReadVec3(object.Required("center"), "\"center\"");
   sphere.radius = ReadPositiveFloat(object.Required("radius"), "\"radius\"");
   sphere.material = reader.MaterialOf(object);
-  sphere.velocity = ReadVelocity(object);
+  // Embree bounds a sphere by its (moved) center -/+ radius.
+  const float sign[2] = {-1, 1};
+  constexpr std::string_view kExtentNames[2] = {"sphere \"center\" - \"radius\"",
+                                                "sphere \"center\" + \"radius\""};
+  for (int i = 0; i < 2; ++i) {
+    CheckFinite(sphere.center + Vec3(sign[i] * sphere.radius), value, kExtentNames[i]);
+  }
+  const Motion motion(object, reader);
+  motion.Check(
+      2,
+      [&](const Vec3& offset, size_t i) {
+        return (sphere.center + offset) + Vec3(sign[i] * sphere.radius);
+      },
+      [&](size_t i) { return kExtentNames[i]; });
+  sphere.velocity = motion.velocity();
   reader.scene().spheres.push_back(sphere);
 }
 
@@ -377,7 +468,16 @@ void ReadQuad(const LocatedValue& value, SceneReader& reader) {
   const Parallelogram shape = ReadParallelogram(object);
   Quad quad{shape.corner, shape.edge_u, shape.edge_v};
   quad.material = reader.MaterialOf(object);
-  quad.velocity = ReadVelocity(object);
+  const Motion motion(object, reader);
+  motion.Check(
+      4,
+      [&](const Vec3& offset, size_t i) {
+        Parallelogram moved = shape;
+        moved.corner = shape.corner + offset;
+        return Corners(moved)[i];
+      },
+      [&](size_t i) { return fmt::format("quad {}", kCornerNames[i]); });
+  quad.velocity = motion.velocity();
   reader.scene().quads.push_back(quad);
 }
 
@@ -397,7 +497,9 @@ void ReadTriangle(const LocatedValue& value, SceneReader& reader) {
   }
   mesh.triangles.push_back({0, 1, 2});
   mesh.material = reader.MaterialOf(object);
-  mesh.velocity = ReadVelocity(object);
+  const Motion motion(object, reader);
+  motion.Check(mesh.positions, "triangle vertex");
+  mesh.velocity = motion.velocity();
   reader.scene().meshes.push_back(std::move(mesh));
 }
 
@@ -433,8 +535,14 @@ Vec3 TransformNormal(const Transform& transform, const Vec3& normal) {
   rotation.rotate_degrees = transform.rotate_degrees;
   const Vec3 scaled = {normal.x / transform.scale.x, normal.y / transform.scale.y,
                        normal.z / transform.scale.z};
-  const Vec3 turned = rotation.ApplyToPoint(scaled);
-  return std::abs(Dot(turned, turned) - 1) > 1e-6f ? Normalize(turned) : turned;
+  Vec3 turned = rotation.ApplyToPoint(scaled);
+  const float squared = Dot(turned, turned);
+  if (std::abs(squared - 1) <= 1e-6f) return turned;
+  // A square length that overflows or underflows would normalise to 0 or NaN: bring the
+  // vector near unit length first.
+  const float largest = MaxAbsComponent(turned);
+  if (!std::isnormal(squared) && largest > 0 && std::isfinite(largest)) turned = turned / largest;
+  return Normalize(turned);
 }
 
 void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneReader& reader,
@@ -474,8 +582,9 @@ void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMe
   const std::vector<LocatedValue>& positions = ExpectArray(positions_value, "\"positions\"");
   if (positions.empty()) positions_value.Fail("mesh \"positions\" must not be empty");
   for (size_t i = 0; i < positions.size(); ++i) {
-    mesh.positions.push_back(
-        transform.ApplyToPoint(ReadVec3(positions[i], Element("\"positions\"", i))));
+    const std::string what = Element("\"positions\"", i);
+    mesh.positions.push_back(transform.ApplyToPoint(ReadVec3(positions[i], what)));
+    CheckFinite(mesh.positions.back(), positions[i], what, " after \"transform\"");
   }
 
   const LocatedValue& triangles_value = object.Required("triangles");
@@ -508,8 +617,9 @@ void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMe
     for (size_t i = 0; i < normals.size(); ++i) {
       const std::string what = Element("\"normals\"", i);
       const Vec3 normal = ReadVec3(normals[i], what);
-      if (!(Length(normal) > 0)) normals[i].Fail(what + " must not be zero-length");
+      if (normal == Vec3(0.0f)) normals[i].Fail(what + " must not be zero-length");
       mesh.normals.push_back(TransformNormal(transform, normal));
+      CheckFinite(mesh.normals.back(), normals[i], what, " after \"transform\"");
     }
   }
   mesh.material = reader.MaterialOf(object);
@@ -525,7 +635,9 @@ void ReadMesh(const LocatedValue& value, SceneReader& reader) {
   } else {
     ReadInlineMesh(object, reader, mesh);
   }
-  mesh.velocity = ReadVelocity(object);
+  const Motion motion(object, reader);
+  motion.Check(mesh.positions, "mesh vertex");
+  mesh.velocity = motion.velocity();
   reader.scene().meshes.push_back(std::move(mesh));
 }
 
