@@ -4,16 +4,39 @@
 
 #include <adaptrace/scene/scene_description.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
 namespace adaptrace {
 
-// Reads, parses and validates a scene file. Mesh "file" paths are relative to the scene
-// file's folder. Throws InputError for a missing or unreadable file (naming it) and for
-// anything wrong inside it (file:line:col, e.g. `"radius" must be > 0, got -1`).
+// Reads, parses and validates a scene file; "-" reads standard input (named "<stdin>" in
+// messages, meshes relative to the current folder). Mesh "file" paths are relative to the
+// scene file's folder. Throws InputError for a missing, unreadable or too large file (naming
+// it, see MaxSceneTextBytes) and for anything wrong inside it (file:line:col, e.g.
+// `"radius" must be > 0, got -1`).
 SceneDescription LoadSceneFile(const std::filesystem::path& path);
+
+inline constexpr std::string_view kStdinName = "<stdin>";
+// Parsing keeps every JSON value with its position: about this many bytes of memory per
+// byte of text at worst (a 2-byte number "0," becomes a 56-byte value in a vector that may
+// have doubled).
+inline constexpr uint64_t kParseBytesPerTextByte = 64;
+// Above any memory budget: line and column numbers are ints.
+inline constexpr uint64_t kMaxSceneFileBytes = uint64_t{1} << 30;
+// Below any memory budget: a small scene is always read (the budget is for what follows).
+inline constexpr uint64_t kMinSceneFileBytes = uint64_t{1} << 20;
+// The longest scene text LoadSceneFile reads when `available_memory` bytes are free:
+// available_memory / kParseBytesPerTextByte, within [kMinSceneFileBytes, kMaxSceneFileBytes].
+uint64_t MaxSceneTextBytes(uint64_t available_memory);
+
+// The text of a scene file ("-": standard input), at most `max_bytes` of it: a regular file
+// over the limit is refused before it is read, anything else (a device, a FIFO, standard
+// input) once the limit is passed, in either case naming the file and how far it got.
+// `available_memory` is only quoted in that message.
+std::string ReadSceneText(const std::filesystem::path& path, uint64_t max_bytes,
+                          uint64_t available_memory);
 
 // The same for text already in memory: `file_name` is used in messages and as the scene's
 // name, `base_dir` is where relative mesh paths start.

@@ -1,5 +1,6 @@
 #pragma once
-// Where the CLI gets a scene: "builtin:NAME" or a path to a scene file.
+// Where the CLI gets a scene: "builtin:NAME", a path to a scene file, or "-" for a scene
+// file read from standard input.
 
 #include <adaptrace/scene/scene_description.h>
 
