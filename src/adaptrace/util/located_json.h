@@ -1,6 +1,6 @@
 #pragma once
 // JSON parsed with the line and column of every value and every object key, so that code
-// interpreting a file (scene_file.cpp) can report problems the way compilers do:
+// interpreting a file (scene/scene_file_*.cpp) can report problems the way compilers do:
 //   scene.json:12:7: error: "radius" must be > 0, got -1
 // Parsing is nlohmann-json's (strict RFC 8259: no comments, no trailing commas, no NaN);
 // this file adds the positions, readable syntax errors and rejection of duplicate keys.

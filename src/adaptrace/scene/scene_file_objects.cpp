@@ -1,0 +1,353 @@
+#include <adaptrace/scene/mesh_loader.h>
+#include <adaptrace/scene/scene_file_reader.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace adaptrace::scene_file {
+
+namespace {
+
+// Entries of "lights" and "objects" are objects told apart by their "type".
+struct TypedEntry {
+  std::string_view type;
+  SectionReader read;
+};
+
+void ReadTypedArray(const LocatedValue& value, std::string_view array_key,
+                    std::string_view entry_noun, const std::vector<TypedEntry>& types,
+                    SceneReader& reader) {
+  std::vector<std::string_view> type_names;
+  for (const TypedEntry& entry : types) type_names.push_back(entry.type);
+  const std::vector<LocatedValue>& entries = ExpectArray(value, Quoted(array_key));
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const LocatedValue& entry = entries[i];
+    ExpectObject(entry, Element(Quoted(array_key), i));
+    const LocatedValue* type = entry.Find("type");
+    if (!type) {
+      std::string list;
+      for (std::string_view name : type_names) list += (list.empty() ? "" : ", ") + Quoted(name);
+      entry.Fail(fmt::format("{} is missing required key \"type\" (one of {})", entry_noun, list));
+    }
+    const std::string& type_name = ExpectString(*type, "\"type\"");
+    const auto known = std::find_if(types.begin(), types.end(),
+                                    [&](const TypedEntry& t) { return t.type == type_name; });
+    if (known == types.end()) {
+      type->Fail(fmt::format("unknown {} type {}{}", entry_noun, Quoted(type_name),
+                             SuggestionSuffix(type_name, type_names)));
+    }
+    known->read(entry, reader);
+  }
+}
+
+void ReadPointLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "point light", {"type", "position", "intensity"});
+  PointLight light;
+  light.position = ReadVec3(object.Required("position"), "\"position\"");
+  ReadOptional(object, "intensity", light.intensity, ReadColour);
+  reader.scene().point_lights.push_back(light);
+}
+
+struct Parallelogram {
+  Vec3 corner, edge_u, edge_v;
+};
+
+// The four corners, as the accelerator builds them.
+std::array<Vec3, 4> Corners(const Parallelogram& shape) {
+  const Vec3& base = shape.corner;
+  return {base, base + shape.edge_u, base + shape.edge_u + shape.edge_v, base + shape.edge_v};
+}
+constexpr std::string_view kCornerNames[4] = {"\"corner\"", "\"corner\" + \"edge_u\"",
+                                              "\"corner\" + \"edge_u\" + \"edge_v\"",
+                                              "\"corner\" + \"edge_v\""};
+
+Parallelogram ReadParallelogram(const CheckedObject& object) {
+  Parallelogram shape{ReadVec3(object.Required("corner"), "\"corner\""),
+                      ReadVec3(object.Required("edge_u"), "\"edge_u\""),
+                      ReadVec3(object.Required("edge_v"), "\"edge_v\"")};
+  if (!SpansArea(shape.edge_u, shape.edge_v)) {
+    object.Fail(object.context() +
+                " is degenerate: \"edge_u\" and \"edge_v\" must be non-zero and not parallel");
+  }
+  // The renderer's normal: its length overflows for edges longer than about 4e9.
+  const Vec3 normal = Normalize(Cross(shape.edge_u, shape.edge_v));
+  if (!IsFinite(normal) || normal == Vec3(0.0f)) {
+    object.Fail(
+        fmt::format("{} normal (\"edge_u\" x \"edge_v\", normalised) is {}: the edges "
+                    "are too long for float precision",
+                    object.context(), DescribeVec3(normal)));
+  }
+  return shape;
+}
+
+void ReadQuadLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "quad light",
+                             {"type", "corner", "edge_u", "edge_v", "radiance"});
+  const Parallelogram shape = ReadParallelogram(object);
+  QuadLight light{shape.corner, shape.edge_u, shape.edge_v};
+  ReadOptional(object, "radiance", light.radiance, ReadColour);
+  reader.scene().quad_lights.push_back(light);
+}
+
+// An object's "velocity" and the points it moves: each must stay finite where the shutter's
+// open and close put it (the accelerator's two time steps; the renderer interpolates).
+class Motion {
+ public:
+  Motion(const CheckedObject& object, const SceneReader& reader)
+      : value_(object.Optional("velocity")), camera_(reader.scene().camera) {
+    if (value_) velocity_ = ReadVec3(*value_, "\"velocity\"");
+  }
+
+  const Vec3& velocity() const { return velocity_; }
+
+  // point_at(offset, i) is point i of `count` as the accelerator places it when the object
+  // has moved by `offset`; name_of(i) names it for the message.
+  template <typename PointAt, typename NameOf>
+  void Check(size_t count, PointAt point_at, NameOf name_of) const {
+    if (velocity_ == Vec3(0.0f)) return;  // the accelerator gives it no time steps
+    const float length = camera_.shutter_close - camera_.shutter_open;
+    for (int step = 0; step < 2; ++step) {
+      const float time = camera_.shutter_open + length * static_cast<float>(step);
+      const Vec3 offset = velocity_ * time;
+      for (size_t i = 0; i < count; ++i) {
+        const Vec3 moved = point_at(offset, i);
+        if (IsFinite(moved)) continue;
+        value_->Fail(fmt::format(
+            "\"velocity\" moves {} to {} at shutter {} (time {}), which is not finite", name_of(i),
+            DescribeVec3(moved), step == 0 ? "open" : "close", FloatText(time)));
+      }
+    }
+  }
+  // Points that move as they are: mesh vertices.
+  void Check(const std::vector<Vec3>& points, std::string_view noun) const {
+    Check(
+        points.size(), [&](const Vec3& offset, size_t i) { return points[i] + offset; },
+        [&](size_t i) { return fmt::format("{} {}", noun, i); });
+  }
+
+ private:
+  const LocatedValue* value_;
+  const CameraDescription& camera_;
+  Vec3 velocity_{0.0f};
+};
+
+void ReadSphere(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "sphere", {"type", "center", "radius", "material", "velocity"});
+  Sphere sphere;
+  sphere.center = ReadVec3(object.Required("center"), "\"center\"");
+  sphere.radius = ReadPositiveFloat(object.Required("radius"), "\"radius\"");
+  sphere.material = reader.MaterialOf(object);
+  // Embree bounds a sphere by its (moved) center -/+ radius.
+  const float sign[2] = {-1, 1};
+  constexpr std::string_view kExtentNames[2] = {"sphere \"center\" - \"radius\"",
+                                                "sphere \"center\" + \"radius\""};
+  for (int i = 0; i < 2; ++i) {
+    CheckFinite(sphere.center + Vec3(sign[i] * sphere.radius), value, kExtentNames[i]);
+  }
+  const Motion motion(object, reader);
+  motion.Check(
+      2,
+      [&](const Vec3& offset, size_t i) {
+        return (sphere.center + offset) + Vec3(sign[i] * sphere.radius);
+      },
+      [&](size_t i) { return kExtentNames[i]; });
+  sphere.velocity = motion.velocity();
+  reader.scene().spheres.push_back(sphere);
+}
+
+void ReadQuad(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "quad",
+                             {"type", "corner", "edge_u", "edge_v", "material", "velocity"});
+  const Parallelogram shape = ReadParallelogram(object);
+  Quad quad{shape.corner, shape.edge_u, shape.edge_v};
+  quad.material = reader.MaterialOf(object);
+  const Motion motion(object, reader);
+  motion.Check(
+      4,
+      [&](const Vec3& offset, size_t i) {
+        Parallelogram moved = shape;
+        moved.corner = shape.corner + offset;
+        return Corners(moved)[i];
+      },
+      [&](size_t i) { return fmt::format("quad {}", kCornerNames[i]); });
+  quad.velocity = motion.velocity();
+  reader.scene().quads.push_back(quad);
+}
+
+void ReadTriangle(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "triangle", {"type", "vertices", "material", "velocity"});
+  const LocatedValue& vertices_value = object.Required("vertices");
+  const std::vector<LocatedValue>& vertices =
+      ExpectArrayOfSize(vertices_value, "\"vertices\"", 3, "points");
+  TriangleMesh mesh;
+  mesh.source = "triangle at " + FormatLocation(value.location());
+  for (size_t i = 0; i < 3; ++i) {
+    mesh.positions.push_back(ReadVec3(vertices[i], Element("\"vertices\"", i)));
+  }
+  // A lone triangle with no area is a mistake; inside meshes such slivers are common.
+  if (!SpansArea(mesh.positions[1] - mesh.positions[0], mesh.positions[2] - mesh.positions[0])) {
+    vertices_value.Fail("triangle is degenerate (zero area): its \"vertices\" are collinear");
+  }
+  mesh.triangles.push_back({0, 1, 2});
+  mesh.material = reader.MaterialOf(object);
+  const Motion motion(object, reader);
+  motion.Check(mesh.positions, "triangle vertex");
+  mesh.velocity = motion.velocity();
+  reader.scene().meshes.push_back(std::move(mesh));
+}
+
+Transform ReadTransform(const LocatedValue& value, std::string_view what) {
+  ExpectObject(value, what);
+  const CheckedObject object(value, "transform", {"translate", "rotate", "scale"});
+  Transform transform;
+  ReadOptional(object, "translate", transform.translate, ReadVec3);
+  ReadOptional(object, "rotate", transform.rotate_degrees, ReadVec3);
+  if (const LocatedValue* scale = object.Optional("scale")) {
+    // A zero factor flattens the mesh and makes its normals undefined.
+    if (scale->is_number()) {
+      transform.scale = Vec3(ReadFloat(*scale, "\"scale\""));
+      if (transform.scale.x == 0) scale->Fail("\"scale\" must not be 0");
+    } else if (!scale->is_array() || scale->elements().size() != 3) {
+      scale->Fail("\"scale\" must be one number or an array of 3 numbers, got " +
+                  DescribeShape(*scale));
+    } else {
+      transform.scale = ReadVec3(*scale, "\"scale\"");
+      for (size_t i = 0; i < 3; ++i) {
+        if (transform.scale[int(i)] == 0)
+          scale->elements()[i].Fail(Element("\"scale\"", i) + " must not be 0");
+      }
+    }
+  }
+  return transform;
+}
+
+// Normals go through the inverse transpose: divide by the scale, then rotate. Unit input
+// with no transform comes out bit-identical, so written files read back equal.
+Vec3 TransformNormal(const Transform& transform, const Vec3& normal) {
+  Transform rotation;
+  rotation.rotate_degrees = transform.rotate_degrees;
+  const Vec3 scaled = {normal.x / transform.scale.x, normal.y / transform.scale.y,
+                       normal.z / transform.scale.z};
+  Vec3 turned = rotation.ApplyToPoint(scaled);
+  const float squared = Dot(turned, turned);
+  if (std::abs(squared - 1) <= 1e-6f) return turned;
+  // A square length that overflows or underflows would normalise to 0 or NaN: bring the
+  // vector near unit length first.
+  const float largest = MaxAbsComponent(turned);
+  if (!std::isnormal(squared) && largest > 0 && std::isfinite(largest)) turned = turned / largest;
+  return Normalize(turned);
+}
+
+void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneReader& reader,
+                  TriangleMesh& mesh) {
+  for (std::string_view inline_key : {"positions", "triangles", "normals"}) {
+    if (const LocatedMember* conflict = object.value().FindMember(inline_key)) {
+      conflict->FailAtKey(
+          fmt::format("mesh {} cannot be combined with \"file\"", Quoted(inline_key)));
+    }
+  }
+  const std::string& relative = ExpectString(file, "\"file\"");
+  if (relative.empty()) file.Fail("\"file\" must not be empty");
+  Transform transform;
+  if (const LocatedValue* value = object.Optional("transform")) {
+    transform = ReadTransform(*value, "\"transform\"");
+  }
+  const int material = reader.MaterialOf(object);
+  try {
+    mesh = LoadMeshFile(reader.base_dir() / relative, transform, material);
+  } catch (const InputError& error) {
+    // The loader names the mesh file; add where the scene asked for it.
+    file.Fail(fmt::format("cannot load mesh {}: {}", Quoted(relative), error.what()));
+  }
+}
+
+void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMesh& mesh) {
+  if (!object.Optional("positions") && !object.Optional("triangles")) {
+    object.Fail("mesh needs either \"file\" or inline \"positions\" and \"triangles\"");
+  }
+  mesh.source = "mesh at " + FormatLocation(object.value().location());
+  Transform transform;
+  if (const LocatedValue* value = object.Optional("transform")) {
+    transform = ReadTransform(*value, "\"transform\"");
+  }
+
+  const LocatedValue& positions_value = object.Required("positions");
+  const std::vector<LocatedValue>& positions = ExpectArray(positions_value, "\"positions\"");
+  if (positions.empty()) positions_value.Fail("mesh \"positions\" must not be empty");
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const std::string what = Element("\"positions\"", i);
+    mesh.positions.push_back(transform.ApplyToPoint(ReadVec3(positions[i], what)));
+    CheckFinite(mesh.positions.back(), positions[i], what, " after \"transform\"");
+  }
+
+  const LocatedValue& triangles_value = object.Required("triangles");
+  const std::vector<LocatedValue>& triangles = ExpectArray(triangles_value, "\"triangles\"");
+  if (triangles.empty()) triangles_value.Fail("mesh \"triangles\" must not be empty");
+  const long long last_index = static_cast<long long>(positions.size()) - 1;
+  for (size_t t = 0; t < triangles.size(); ++t) {
+    const std::string what = Element("\"triangles\"", t);
+    const std::vector<LocatedValue>& corners =
+        ExpectArrayOfSize(triangles[t], what, 3, "position indices");
+    std::array<uint32_t, 3> triangle;
+    for (size_t c = 0; c < 3; ++c) {
+      const std::string index_what = Element(what, c);
+      const double index = ExpectNumber(corners[c], index_what);
+      if (index > double(last_index) && std::floor(index) == index) {
+        corners[c].Fail(fmt::format("{} is {}, out of range: the mesh has {} positions (0 to {})",
+                                    index_what, FormatNumber(index), positions.size(), last_index));
+      }
+      triangle[c] = uint32_t(ReadInteger(corners[c], index_what, 0, last_index));
+    }
+    mesh.triangles.push_back(triangle);
+  }
+
+  if (const LocatedValue* normals_value = object.Optional("normals")) {
+    const std::vector<LocatedValue>& normals = ExpectArray(*normals_value, "\"normals\"");
+    if (normals.size() != positions.size()) {
+      normals_value->Fail(fmt::format("\"normals\" must have one normal per position ({}), got {}",
+                                      positions.size(), normals.size()));
+    }
+    for (size_t i = 0; i < normals.size(); ++i) {
+      const std::string what = Element("\"normals\"", i);
+      const Vec3 normal = ReadVec3(normals[i], what);
+      if (normal == Vec3(0.0f)) normals[i].Fail(what + " must not be zero-length");
+      mesh.normals.push_back(TransformNormal(transform, normal));
+      CheckFinite(mesh.normals.back(), normals[i], what, " after \"transform\"");
+    }
+  }
+  mesh.material = reader.MaterialOf(object);
+}
+
+void ReadMesh(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(
+      value, "mesh",
+      {"type", "file", "positions", "triangles", "normals", "transform", "material", "velocity"});
+  TriangleMesh mesh;
+  if (const LocatedValue* file = object.Optional("file")) {
+    ReadMeshFile(object, *file, reader, mesh);
+  } else {
+    ReadInlineMesh(object, reader, mesh);
+  }
+  const Motion motion(object, reader);
+  motion.Check(mesh.positions, "mesh vertex");
+  mesh.velocity = motion.velocity();
+  reader.scene().meshes.push_back(std::move(mesh));
+}
+
+}  // namespace
+
+void ReadLights(const LocatedValue& value, SceneReader& reader) {
+  ReadTypedArray(value, "lights", "light", {{"point", ReadPointLight}, {"quad", ReadQuadLight}},
+                 reader);
+}
+
+void ReadObjects(const LocatedValue& value, SceneReader& reader) {
+  ReadTypedArray(
+      value, "objects", "object",
+      {{"sphere", ReadSphere}, {"quad", ReadQuad}, {"triangle", ReadTriangle}, {"mesh", ReadMesh}},
+      reader);
+}
+
+}  // namespace adaptrace::scene_file
