@@ -24,7 +24,8 @@ constexpr int kMaxSymlinks = 40;
 enum class Way {
   kStdout,   // "-": file descriptor 1
   kStream,   // open the path and write to it: a device or a FIFO, never replaced
-  kInPlace,  // a regular file reached by a link that names no path (/proc/self/fd/1): truncate
+  kInPlace,  // a regular file reached through /proc (/dev/stdout) or a link not naming it:
+             // truncated and written through the path
   kReplace,  // a temporary file beside `file`, renamed over it
 };
 
