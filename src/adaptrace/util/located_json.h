@@ -1,6 +1,6 @@
 #pragma once
 // JSON parsed with the line and column of every value and every object key, so that code
-// interpreting a file (scene_file.cpp) can report problems the way compilers do:
+// interpreting a file (scene/scene_file_*.cpp) can report problems the way compilers do:
 //   scene.json:12:7: error: "radius" must be > 0, got -1
 // Parsing is nlohmann-json's (strict RFC 8259: no comments, no trailing commas, no NaN);
 // this file adds the positions, readable syntax errors and rejection of duplicate keys.
@@ -101,8 +101,13 @@ class LocatedJson {
   LocatedValue root_;
 };
 
-// Parses `text`. Malformed JSON and duplicate keys in one object throw
-// InputError("file_name:line:col: error: <what is wrong>").
+// Arrays and objects nest at most this deep (a scene needs 5 levels). Deeper input is
+// refused where the first level too many opens, so that no input can exhaust the stack
+// (the tree's destructor recurses once per level).
+inline constexpr int kMaxJsonNesting = 256;
+
+// Parses `text`. Malformed JSON, nesting beyond kMaxJsonNesting and duplicate keys in one
+// object throw InputError("file_name:line:col: error: <what is wrong>").
 LocatedJson ParseLocatedJson(std::string_view text, const std::string& file_name);
 
 // ---- Checked access, for interpreting a document against a schema ---------------------
