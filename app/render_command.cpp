@@ -265,8 +265,8 @@ void RunRender(const RenderArguments& args) {
                  c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z);
     }
     for (const std::string& path : {args.png, args.exr, args.stats})
-      if (!path.empty()) fmt::print("adaptrace: wrote {}\n", path);
-    for (const std::string& heatmap : heatmaps) fmt::print("adaptrace: wrote {}\n", heatmap);
+      if (!path.empty()) cli::ReportWritten(path);
+    for (const std::string& heatmap : heatmaps) cli::ReportWritten(heatmap);
   }
 }
 

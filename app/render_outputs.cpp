@@ -2,10 +2,21 @@
 
 #include <adaptrace/util/errors.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 
+#include <cstdio>
 #include <filesystem>
 
 namespace adaptrace::cli {
+
+void ReportWritten(const std::string& path) {
+  struct stat out {
+  }, written{};
+  const bool is_stdout =
+      path == "-" || (fstat(fileno(stdout), &out) == 0 && stat(path.c_str(), &written) == 0 &&
+                      out.st_dev == written.st_dev && out.st_ino == written.st_ino);
+  fmt::print(is_stdout ? stderr : stdout, "adaptrace: wrote {}\n", path);
+}
 
 std::string WithSuffix(const std::string& path, const std::string& suffix) {
   const std::filesystem::path p(path);

@@ -32,6 +32,10 @@ std::vector<HeatmapFile> PlanHeatmaps(const std::string& heatmap, const std::str
 // /dev/null may be named more than once.
 void CheckDistinctOutputs(const std::vector<OutputFile>& outputs);
 
+// Says "adaptrace: wrote PATH" on stdout, or on stderr when PATH is stdout itself ("-", or
+// the file stdout is open on), so that what was written there is not followed by it.
+void ReportWritten(const std::string& path);
+
 // "out.png" + "-aa" -> "out-aa.png"
 std::string WithSuffix(const std::string& path, const std::string& suffix);
 

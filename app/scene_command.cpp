@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "render_outputs.h"
 
 namespace adaptrace::cli {
 
@@ -39,7 +40,7 @@ void RunExport(const std::string& scene, const std::string& output) {
     fmt::print("{}", text);
   } else {
     WriteFileAtomically(output, text);
-    fmt::print("adaptrace: wrote {}\n", output);  // on stdout, as render's "wrote" lines
+    cli::ReportWritten(output);  // as render's "wrote" lines
   }
 }
 

@@ -116,8 +116,8 @@ TEST(SceneFileSize, TheCliRefusesABigSceneOverASmallBudget) {
   // 128 MiB of memory allows 2 MiB of text.
   const ShellRun run = RunShell("ADAPTRACE_MEMORY_LIMIT=128M " + render);
   EXPECT_EQ(run.status, 1);
-  EXPECT_TRUE(run.output.starts_with(scene.string() +
-                                     ": error: the scene file is too large: 3.0 MiB, and a "
+  EXPECT_TRUE(run.output.starts_with("adaptrace: error: " + scene.string() +
+                                     ": the scene file is too large: 3.0 MiB, and a "
                                      "scene may be at most 2.0 MiB here"))
       << run.output;
 }
@@ -159,7 +159,8 @@ TEST(SceneFileSize, DashReadsTheSceneFromStandardInput) {
   EXPECT_NE(accepted.output.find("\"scene\": \"<stdin>\""), std::string::npos) << accepted.output;
   const ShellRun refused = RunShell(fmt::format("{} < '{}'", render, bad.string()));
   EXPECT_EQ(refused.status, 1);
-  EXPECT_EQ(refused.output, "<stdin>:1:14: error: sphere is missing required key \"center\"\n");
+  EXPECT_EQ(refused.output,
+            "adaptrace: error: <stdin>:1:14: sphere is missing required key \"center\"\n");
 }
 
 }  // namespace

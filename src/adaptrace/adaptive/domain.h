@@ -36,19 +36,19 @@
 namespace adaptrace {
 
 template <class D>
-concept SampleSequence = requires(D& d, const D& c, int i) {
+concept SequentialDomain = requires(D& d, const D& c, int i) {
   d.Draw(i, i);
   { c.Estimate() } -> std::convertible_to<Rgb>;
 };
 
 template <class D>
-concept CentreTestDomain = SampleSequence<D> && requires(D& d, const D& c) {
+concept CentreTestDomain = SequentialDomain<D> && requires(D& d, const D& c) {
   { d.ProbeCentre() } -> std::convertible_to<Rgb>;
   { c.Sum() } -> std::convertible_to<Rgb>;
 };
 
 template <class D>
-concept ShutterTestDomain = SampleSequence<D> && requires(D& d, const std::array<float, 5>& t) {
+concept ShutterTestDomain = SequentialDomain<D> && requires(D& d, const std::array<float, 5>& t) {
   { d.AtTimes(t) } -> std::same_as<std::array<Rgb, 5>>;
 };
 
@@ -59,13 +59,13 @@ struct CornerTest {
 };
 
 template <class D>
-concept CornerTestDomain = SampleSequence<D> && requires(D& d, int n) {
+concept CornerTestDomain = SequentialDomain<D> && requires(D& d, int n) {
   { d.Corners() } -> std::same_as<CornerTest>;
   d.AssumeLit(n);
 };
 
 template <class D>
-concept LobeTestDomain = SampleSequence<D> && requires(D& d, const D& c) {
+concept LobeTestDomain = SequentialDomain<D> && requires(D& d, const D& c) {
   { d.Probe() } -> std::same_as<std::array<Rgb, 4>>;
   { c.Sum() } -> std::convertible_to<Rgb>;
 };
