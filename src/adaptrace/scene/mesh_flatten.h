@@ -1,0 +1,26 @@
+#pragma once
+// Turning what assimp read into adaptrace's triangles: the node hierarchy flattened into one
+// mesh in scene space, vertices merged, normals transformed (or repaired where broken).
+
+#include <adaptrace/scene/scene_description.h>
+
+#include <filesystem>
+#include <string>
+
+struct aiMesh;
+struct aiScene;
+
+namespace adaptrace {
+
+// Every triangle of `scene`, each node's own transform applied and then `transform`:
+// positions, triangles and (when every mesh with triangles has them) unit normals. Points and
+// lines are skipped. Throws InputError naming `path` for a file without triangles, a face
+// referring to a missing vertex, non-finite coordinates, or a mesh beyond the memory budget.
+// The result's source and material are left for the caller.
+TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene& scene,
+                                const Transform& transform);
+
+// "mesh \"NAME\"" or "a mesh", for messages.
+std::string AssimpMeshLabel(const aiMesh& mesh);
+
+}  // namespace adaptrace
