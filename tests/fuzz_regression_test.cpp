@@ -153,8 +153,8 @@ TEST(FuzzFinding, PlyNegativeListCountIsRefused) {
   // Its first vertex line already ends before the list (the rule of the test below).
   const std::string message = ReplayFile("fuzz_mesh_ply", "list-in-vertex-element-huge-count.ply");
   EXPECT_TRUE(Contains(message,
-                       "line 14: is not a valid PLY file: an element \"vertex\" ends "
-                       "before its list"))
+                       ".ply:14: error: is not a valid PLY file: an element \"vertex\" "
+                       "ends before its list"))
       << message;
 }
 
@@ -163,8 +163,8 @@ TEST(FuzzFinding, PlyLineEndingBeforeItsListIsRefused) {
   // 90-digit number there for a count and reserved 15 GB (found by CI's 12 s run).
   const std::string message = ReplayFile("fuzz_mesh_ply", "list-count-on-next-line.ply");
   EXPECT_TRUE(Contains(message,
-                       "line 13: is not a valid PLY file: an element \"vertex\" ends "
-                       "before its list"))
+                       ".ply:13: error: is not a valid PLY file: an element \"vertex\" "
+                       "ends before its list"))
       << message;
 }
 

@@ -166,7 +166,9 @@ TEST(MemoryBudgetCli, MeshThatDoesNotFitIsRefusedWithItsFileName) {
                               (folder / "out.png").string() + "'",
                           folder);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_NE(run.err.find("scene-mesh.obj: error: not enough memory"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("cannot load mesh \"scene-mesh.obj\": not enough memory"),
+            std::string::npos)
+      << run.err;
   EXPECT_EQ(OutputFileCount(folder), 0);
 }
 

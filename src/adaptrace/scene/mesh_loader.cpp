@@ -154,8 +154,10 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
     }
 
     result = FlattenAssimpScene(path, *scene, transform);
-  } catch (const InputError&) {
+  } catch (const MeshFileError&) {
     throw;
+  } catch (const InputError& error) {  // the memory budget's refusal
+    throw AsMeshFileError(path, error);
   } catch (const std::bad_alloc&) {
     FailMeshFile(path, "mesh is too large to load (out of memory)");
   } catch (const std::exception& e) {

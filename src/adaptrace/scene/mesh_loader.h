@@ -4,6 +4,7 @@
 // The parts: mesh_guards.h (checks before assimp reads a file), mesh_loader.cpp (assimp's
 // import), mesh_flatten.h (assimp's scene into adaptrace's triangles).
 
+#include <adaptrace/scene/mesh_file_error.h>
 #include <adaptrace/scene/scene_description.h>
 
 #include <filesystem>
@@ -12,8 +13,9 @@ namespace adaptrace {
 
 // Loads every triangle of the file, applies each node's own transform and then
 // `transform`, and returns positions, triangles and (if the file has them) unit normals.
-// Throws InputError naming the file for a missing, unreadable, corrupt or empty mesh, or
-// for non-finite coordinates. `material` is copied into the result.
+// Throws MeshFileError (an InputError located in the file, mesh_file_error.h) for a missing,
+// unreadable, corrupt or empty mesh, for non-finite coordinates, or for one that does not fit
+// in memory. `material` is copied into the result.
 TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
                           int material);
 

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <string>
 #include <string_view>
@@ -27,6 +28,11 @@ struct PlyElement {
   uint64_t count = 0;
   std::vector<PlyProperty> properties;
 };
+
+// A line number for an error's location (lines beyond int's range are not told apart).
+int LineOf(uint64_t line_number) {
+  return static_cast<int>(std::min<uint64_t>(line_number, std::numeric_limits<int>::max()));
+}
 
 uint64_t PlyCountTypeMax(std::string_view type) {
   if (type == "char" || type == "int8") return 127;
@@ -73,9 +79,10 @@ void CheckPlyAsciiLists(const std::filesystem::path& path, std::istream& body,
           if (std::any_of(element.properties.begin() + p, element.properties.end(),
                           [](const PlyProperty& q) { return q.list; }))
             FailMeshFile(path,
-                         fmt::format("line {}: is not a valid PLY file: an element \"{}\" ends "
-                                     "before its list",
-                                     line_number, element.name));
+                         fmt::format("is not a valid PLY file: an element \"{}\" ends before "
+                                     "its list",
+                                     element.name),
+                         LineOf(line_number));
           break;
         }
         const std::string_view token = tokens[next++];
@@ -87,9 +94,10 @@ void CheckPlyAsciiLists(const std::filesystem::path& path, std::istream& body,
             (parsed.ec == std::errc() &&
              (count > property.max_count || count > tokens.size() - next))) {
           FailMeshFile(path,
-                       fmt::format("line {}: is not a valid PLY file: a list of element \"{}\" "
-                                   "says it has {} values",
-                                   line_number, element.name, token.substr(0, 40)));
+                       fmt::format("is not a valid PLY file: a list of element \"{}\" says it "
+                                   "has {} values",
+                                   element.name, token.substr(0, 40)),
+                       LineOf(line_number));
         }
         next += static_cast<size_t>(count);
       }

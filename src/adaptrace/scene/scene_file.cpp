@@ -454,9 +454,9 @@ void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneRe
   const int material = reader.MaterialOf(object);
   try {
     mesh = LoadMeshFile(reader.base_dir() / relative, transform, material);
-  } catch (const InputError& error) {
-    // The loader names the mesh file; add where the scene asked for it.
-    file.Fail(fmt::format("cannot load mesh {}: {}", Quoted(relative), error.what()));
+  } catch (const MeshFileError& error) {
+    // Located where the scene names the mesh file, which is said once.
+    file.Fail(fmt::format("cannot load mesh {}: {}", Quoted(relative), error.problem()));
   }
 }
 
