@@ -57,6 +57,10 @@ struct TriangleMesh {
   std::vector<std::array<uint32_t, 3>> triangles;
   int material = 0;
   Vec3 velocity{0.0f};
+  // Normals computed smooth (split across creases) when the scene asked ("smooth": true);
+  // the normals above are the result (smooth_normals.h).
+  bool smooth = false;
+  float crease_angle_degrees = 60;
 };
 
 // Radiant intensity in every direction; irradiance at distance r is intensity / r^2.

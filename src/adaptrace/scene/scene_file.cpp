@@ -1,6 +1,7 @@
 #include <adaptrace/scene/mesh_loader.h>
 #include <adaptrace/scene/render_settings.h>
 #include <adaptrace/scene/scene_file.h>
+#include <adaptrace/scene/smooth_normals.h>
 #include <adaptrace/util/located_json.h>
 #include <fmt/format.h>
 
@@ -515,15 +516,41 @@ void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMe
   mesh.material = reader.MaterialOf(object);
 }
 
+// "smooth" (normals computed from the triangles, smooth_normals.h) and its "crease_angle":
+// the crease angle when the mesh is to be smoothed.
+std::optional<float> ReadSmoothNormalKeys(const CheckedObject& object) {
+  const LocatedValue* smooth = object.Optional("smooth");
+  const bool on = smooth && ExpectBoolean(*smooth, "\"smooth\"");
+  if (const LocatedMember* normals = object.value().FindMember("normals"); on && normals) {
+    normals->FailAtKey("mesh \"normals\" cannot be combined with \"smooth\"");
+  }
+  float crease_angle = TriangleMesh{}.crease_angle_degrees;
+  if (const LocatedValue* crease = object.Optional("crease_angle")) {
+    if (!on) crease->Fail("\"crease_angle\" applies only with \"smooth\": true");
+    crease_angle = ReadFloat(*crease, "\"crease_angle\"");
+    if (!(crease_angle >= 0 && crease_angle <= 180)) {
+      crease->Fail(fmt::format("\"crease_angle\" must be between 0 and 180 degrees, got {}",
+                               FormatNumber(crease_angle)));
+    }
+  }
+  return on ? std::optional(crease_angle) : std::nullopt;
+}
+
 void ReadMesh(const LocatedValue& value, SceneReader& reader) {
-  const CheckedObject object(
-      value, "mesh",
-      {"type", "file", "positions", "triangles", "normals", "transform", "material", "velocity"});
+  const CheckedObject object(value, "mesh",
+                             {"type", "file", "positions", "triangles", "normals", "transform",
+                              "material", "velocity", "smooth", "crease_angle"});
   TriangleMesh mesh;
+  const std::optional<float> crease_angle = ReadSmoothNormalKeys(object);
   if (const LocatedValue* file = object.Optional("file")) {
     ReadMeshFile(object, *file, reader, mesh);
   } else {
     ReadInlineMesh(object, reader, mesh);
+  }
+  if (crease_angle) {
+    mesh.smooth = true;
+    mesh.crease_angle_degrees = *crease_angle;
+    ComputeSmoothNormals(mesh, *crease_angle);
   }
   mesh.velocity = ReadVelocity(object);
   reader.scene().meshes.push_back(std::move(mesh));
