@@ -327,10 +327,13 @@ TEST(MeshLoader, DirectoryIsNotAMesh) {
 
 TEST(MeshLoader, UnsupportedExtension) {
   ScratchDir dir;
-  const fs::path path = dir.Write("triangle.stl", kTriangleObj);
+  const fs::path path = dir.Write("triangle.3ds", kTriangleObj);
   const std::string message = LoadError(path);
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-  EXPECT_NE(message.find("unsupported mesh format \".stl\""), std::string::npos) << message;
+  EXPECT_NE(message.find("unsupported mesh format \".3ds\" (expected .obj, .ply, .gltf, .glb, "
+                         ".stl or .dae)"),
+            std::string::npos)
+      << message;
   // Extensions are matched without regard to case.
   EXPECT_EQ(LoadMeshFile(dir.Write("TRIANGLE.OBJ", kTriangleObj), Transform{}, 0).triangles.size(),
             1u);
@@ -359,6 +362,74 @@ TEST(MeshLoader, MixedPrimitivesKeepOnlyTriangles) {
   EXPECT_EQ(mesh.triangles.size(), 1u);
   ExpectWellFormed(mesh);
   ExpectBounds(mesh, Vec3(0, 0, 0), Vec3(1, 1, 0));
+}
+
+// ---- STL and Collada ---------------------------------------------------------------------
+
+TEST(MeshLoader, StlBinaryAndAscii) {
+  SKIP_WITHOUT_TEST_MODELS();
+  // The same spider twice: 1368 facets in the binary header's count and as "facet" lines.
+  const TriangleMesh binary = LoadMeshFile(kModels / "STL/Spider_binary.stl", Transform{}, 0);
+  const TriangleMesh ascii = LoadMeshFile(kModels / "STL/Spider_ascii.stl", Transform{}, 0);
+  for (const TriangleMesh* mesh : {&binary, &ascii}) {
+    EXPECT_EQ(mesh->triangles.size(), 1368u);
+    EXPECT_FALSE(mesh->normals.empty());  // STL's facet normals
+    ExpectWellFormed(*mesh);
+  }
+  Vec3 low = binary.positions[0], high = low;
+  for (const Vec3& p : binary.positions) low = Min(low, p), high = Max(high, p);
+  ExpectBounds(ascii, low, high);
+  // Upper-case extension, 2000 facets; two solids in one file.
+  EXPECT_EQ(LoadMeshFile(kModels / "STL/3DSMaxExport.STL", Transform{}, 0).triangles.size(), 2000u);
+  EXPECT_EQ(
+      LoadMeshFile(kModels / "STL/triangle_with_two_solids.stl", Transform{}, 0).triangles.size(),
+      2u);
+}
+
+TEST(MeshLoader, ColladaTrianglesAndPolygons) {
+  SKIP_WITHOUT_TEST_MODELS();
+  // <triangles count="12">; duck.dae: a <polylist> of 2144 polygons whose <vcount>s add
+  // up to 4212 triangles.
+  const TriangleMesh cube = LoadMeshFile(kModels / "Collada/cube_triangulate.dae", Transform{}, 0);
+  EXPECT_EQ(cube.triangles.size(), 12u);
+  ExpectWellFormed(cube);
+  const TriangleMesh duck = LoadMeshFile(kModels / "Collada/duck.dae", Transform{}, 0);
+  EXPECT_EQ(duck.triangles.size(), 4212u);
+  ExpectWellFormed(duck);
+  EXPECT_EQ(LoadMeshFile(kModels / "Collada/sphere.dae", Transform{}, 0).triangles.size(), 760u);
+}
+
+// The first `bytes` bytes of a model, as a file of the same extension.
+fs::path Truncated(const ScratchDir& dir, const fs::path& model, size_t bytes) {
+  std::ifstream in(model, std::ios::binary);
+  std::string contents(bytes, '\0');
+  in.read(contents.data(), static_cast<std::streamsize>(bytes));
+  contents.resize(static_cast<size_t>(in.gcount()));
+  return dir.Write("cut-" + std::to_string(bytes) + model.extension().string(), contents);
+}
+
+TEST(MeshLoader, TruncatedStlAndColladaAreErrorsNamingTheFile) {
+  SKIP_WITHOUT_TEST_MODELS();
+  ScratchDir dir;
+  const struct {
+    const char* model;
+    size_t bytes;
+  } cuts[] = {
+      {"STL/Spider_binary.stl", 84 + 50 * 100 + 17},  // mid-facet
+      {"STL/Spider_binary.stl", 60},                  // inside the header
+      {"STL/Spider_ascii.stl", 5000},
+      {"STL/Spider_ascii.stl", 3},
+      {"Collada/duck.dae", 100000},
+      {"Collada/cube_triangulate.dae", 2000},
+      {"Collada/cube_triangulate.dae", 20},
+  };
+  for (const auto& cut : cuts) {
+    const fs::path path = Truncated(dir, kModels / cut.model, cut.bytes);
+    const std::string message = LoadError(path);
+    EXPECT_EQ(message.rfind(path.string() + ": error: ", 0), 0u) << cut.model << " " << message;
+    // Named once: assimp's own mention of the path is taken out.
+    EXPECT_EQ(message.find(path.string(), 1), std::string::npos) << message;
+  }
 }
 
 }  // namespace

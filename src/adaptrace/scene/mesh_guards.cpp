@@ -2,10 +2,13 @@
 #include <adaptrace/scene/mesh_guards.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 #include <system_error>
 
 namespace adaptrace {
@@ -25,10 +28,12 @@ void CheckMeshFile(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(status)) FailMeshFile(path, "is not a regular file");
 
   const std::string extension = LowerCaseMeshExtension(path);
-  if (extension != ".obj" && extension != ".ply" && extension != ".gltf" && extension != ".glb") {
-    FailMeshFile(path,
-                 fmt::format("unsupported mesh format \"{}\" (expected .obj, .ply, .gltf or .glb)",
-                             path.extension().string()));
+  constexpr std::array<std::string_view, 6> kSupported = {".obj", ".ply", ".gltf",
+                                                          ".glb", ".stl", ".dae"};
+  if (std::find(kSupported.begin(), kSupported.end(), extension) == kSupported.end()) {
+    FailMeshFile(path, fmt::format("unsupported mesh format \"{}\" (expected .obj, .ply, .gltf, "
+                                   ".glb, .stl or .dae)",
+                                   path.extension().string()));
   }
 
   std::FILE* file = std::fopen(path.c_str(), "rb");

@@ -111,6 +111,16 @@ void CheckFacesAndRepairPrimitiveTypes(const std::filesystem::path& path, const 
   }
 }
 
+// assimp's message with the file's path, which the error names already, taken out
+// ("... representation for /a/b.stl." becomes "... representation for the file.").
+std::string WithoutPath(std::string message, const std::filesystem::path& path) {
+  const std::string name = path.string();
+  for (size_t at; !name.empty() && (at = message.find(name)) != std::string::npos;) {
+    message.replace(at, name.size(), "the file");
+  }
+  return message;
+}
+
 }  // namespace
 
 TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
@@ -141,13 +151,13 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
       scene = importer.ApplyPostProcessing(aiProcess_RemoveComponent | aiProcess_Triangulate);
     }
     if (scene == nullptr) {
-      const std::string reason = importer.GetErrorString();
+      const std::string reason = WithoutPath(importer.GetErrorString(), path);
       // How validation words a file without faces (e.g. only "v" lines) or without meshes.
       if (reason.find("contains no faces") != std::string::npos ||
           reason.find("mNumMeshes is 0") != std::string::npos) {
         FailMeshFile(path, fmt::format("contains no triangles ({})", reason));
       }
-      FailMeshFile(path, fmt::format("cannot load mesh: {}", reason));
+      FailMeshFile(path, fmt::format("assimp cannot read it: {}", reason));
     }
     if (!dropped_data_warning.empty()) {
       FailMeshFile(path, fmt::format("malformed mesh: {}", dropped_data_warning));
@@ -161,7 +171,7 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
   } catch (const std::bad_alloc&) {
     FailMeshFile(path, "mesh is too large to load (out of memory)");
   } catch (const std::exception& e) {
-    FailMeshFile(path, fmt::format("cannot load mesh: {}", e.what()));
+    FailMeshFile(path, fmt::format("assimp cannot read it: {}", WithoutPath(e.what(), path)));
   }
   result.source = path.string();
   result.material = material;

@@ -1,6 +1,7 @@
 #pragma once
-// Triangle meshes from the files users have: OBJ, PLY, glTF 2.0 (.gltf / .glb), through
-// assimp. The whole node hierarchy is flattened into one mesh in scene space.
+// Triangle meshes from the files users have: OBJ, PLY, glTF 2.0 (.gltf / .glb), STL and
+// Collada (.dae), through assimp. The whole node hierarchy is flattened into one mesh in
+// scene space.
 // The parts: mesh_guards.h (checks before assimp reads a file), mesh_loader.cpp (assimp's
 // import), mesh_flatten.h (assimp's scene into adaptrace's triangles).
 
