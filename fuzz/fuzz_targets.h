@@ -14,6 +14,7 @@
 #include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 #include <stdlib.h>  // mkdtemp
+#include <unistd.h>  // access
 
 #include <cerrno>
 #include <cmath>
@@ -40,13 +41,23 @@ inline constexpr std::string_view kTetrahedronName = "tetrahedron.obj";
 inline constexpr std::string_view kTetrahedronObj =
     "v 0 0 0\nv 1 0 0\nv 0 0 1\nv 0 1 0\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
-// A private folder under the system temp folder, removed with everything in it on
-// destruction. The fuzzers keep one per process for their whole run.
+// Where scratch folders go: /dev/shm (memory) when there is one, else the system temp
+// folder. Every input is written to a file; on ext4 (/tmp here) rewriting that file flushed
+// it to the disk at each close, 30% of a small input's time (docs/fuzzing.md).
+inline std::filesystem::path ScratchBase() {
+  std::error_code error;
+  if (std::filesystem::is_directory("/dev/shm", error) && ::access("/dev/shm", W_OK) == 0) {
+    return "/dev/shm";
+  }
+  return std::filesystem::temp_directory_path();
+}
+
+// A private folder under ScratchBase(), removed with everything in it on destruction. The
+// fuzzers keep one per process for their whole run.
 class ScratchFolder {
  public:
   explicit ScratchFolder(std::string_view prefix) {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / (std::string(prefix) + "-XXXXXX")).string();
+    std::string pattern = (ScratchBase() / (std::string(prefix) + "-XXXXXX")).string();
     if (::mkdtemp(pattern.data()) == nullptr) {
       throw std::system_error(errno, std::generic_category(), "mkdtemp " + pattern);
     }
