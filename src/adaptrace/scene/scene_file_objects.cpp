@@ -1,10 +1,12 @@
 #include <adaptrace/scene/mesh_loader.h>
 #include <adaptrace/scene/scene_file_reader.h>
+#include <adaptrace/scene/smooth_normals.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace adaptrace::scene_file {
 
@@ -257,9 +259,9 @@ void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneRe
   const int material = reader.MaterialOf(object);
   try {
     mesh = LoadMeshFile(reader.base_dir() / relative, transform, material);
-  } catch (const InputError& error) {
-    // The loader names the mesh file; add where the scene asked for it.
-    file.Fail(fmt::format("cannot load mesh {}: {}", Quoted(relative), error.what()));
+  } catch (const MeshFileError& error) {
+    // Located where the scene names the mesh file, which is said once.
+    file.Fail(fmt::format("cannot load mesh {}: {}", Quoted(relative), error.problem()));
   }
 }
 
@@ -320,15 +322,41 @@ void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMe
   mesh.material = reader.MaterialOf(object);
 }
 
+// "smooth" (normals computed from the triangles, smooth_normals.h) and its "crease_angle":
+// the crease angle when the mesh is to be smoothed.
+std::optional<float> ReadSmoothNormalKeys(const CheckedObject& object) {
+  const LocatedValue* smooth = object.Optional("smooth");
+  const bool on = smooth && ExpectBoolean(*smooth, "\"smooth\"");
+  if (const LocatedMember* normals = object.value().FindMember("normals"); on && normals) {
+    normals->FailAtKey("mesh \"normals\" cannot be combined with \"smooth\"");
+  }
+  float crease_angle = TriangleMesh{}.crease_angle_degrees;
+  if (const LocatedValue* crease = object.Optional("crease_angle")) {
+    if (!on) crease->Fail("\"crease_angle\" applies only with \"smooth\": true");
+    crease_angle = ReadFloat(*crease, "\"crease_angle\"");
+    if (!(crease_angle >= 0 && crease_angle <= 180)) {
+      crease->Fail(fmt::format("\"crease_angle\" must be between 0 and 180 degrees, got {}",
+                               FormatNumber(crease_angle)));
+    }
+  }
+  return on ? std::optional(crease_angle) : std::nullopt;
+}
+
 void ReadMesh(const LocatedValue& value, SceneReader& reader) {
-  const CheckedObject object(
-      value, "mesh",
-      {"type", "file", "positions", "triangles", "normals", "transform", "material", "velocity"});
+  const CheckedObject object(value, "mesh",
+                             {"type", "file", "positions", "triangles", "normals", "transform",
+                              "material", "velocity", "smooth", "crease_angle"});
   TriangleMesh mesh;
+  const std::optional<float> crease_angle = ReadSmoothNormalKeys(object);
   if (const LocatedValue* file = object.Optional("file")) {
     ReadMeshFile(object, *file, reader, mesh);
   } else {
     ReadInlineMesh(object, reader, mesh);
+  }
+  if (crease_angle) {
+    mesh.smooth = true;
+    mesh.crease_angle_degrees = *crease_angle;
+    ComputeSmoothNormals(mesh, *crease_angle);
   }
   const Motion motion(object, reader);
   motion.Check(mesh.positions, "mesh vertex");
