@@ -52,6 +52,7 @@ struct RenderArguments {
   bool quiet = false;
   bool frame = false;
   std::array<EffectFlags, kEffectCount> effects;
+  std::optional<std::string> sampler;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -64,6 +65,7 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
     if (flags.sqm_depth) s.sqm_depth = *flags.sqm_depth;
     if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
   }
+  if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
   ValidateRenderSettings(settings, "command line");
 }
 
@@ -79,6 +81,12 @@ constexpr EffectFlagNames kFlagNames[kEffectCount] = {{"--aa", "--aa"},
                                                       {"--dof", "--dof"}};
 
 void AddEffectOptions(CLI::App* render, RenderArguments& args) {
+  render
+      ->add_option("--sampler", args.sampler,
+                   "Where every domain's samples come from: independent (a hash per sample) or "
+                   "sobol (Owen-scrambled Sobol: stratified in power-of-two prefixes); "
+                   "overrides the scene's render.sampler")
+      ->check(CLI::IsMember({"independent", "sobol"}));
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];

@@ -993,11 +993,28 @@ TEST(SceneToJson, RenderSettingsRoundTrip) {
   }
 }
 
+TEST(SceneFile, ReadsAndWritesTheSampler) {
+  const SceneDescription read =
+      ParseSceneText(R"({"render": {"sampler": "sobol"}})", "sampler.json", ".");
+  EXPECT_EQ(read.render.sampler, SampleSequence::kSobol);
+  EXPECT_EQ(ParseSceneText(SceneToJson(read), "written.json", ".").render.sampler,
+            SampleSequence::kSobol);
+  try {
+    ParseSceneText(R"({"render": {"sampler": "halton"}})", "bad.json", ".");
+    FAIL() << "accepted an unknown sampler";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "bad.json:1:24: error: unknown sampler \"halton\"; samplers are "
+                 "\"independent\", \"sobol\"");
+  }
+}
+
 TEST(SceneToJson, WritesTheRenderSection) {
   SceneDescription scene;
   scene.render.aa.method = Method::kTum;
   const std::string json = SceneToJson(scene);
-  EXPECT_NE(json.find("  \"render\": {\n    \"aa\": {\n      \"method\": \"tum\",\n"
+  EXPECT_NE(json.find("  \"render\": {\n    \"sampler\": \"independent\",\n    \"aa\": {\n"
+                      "      \"method\": \"tum\",\n"
                       "      \"rays\": 256,\n      \"eps\": 0.05,\n      \"sqm_depth\": 3,\n"
                       "      \"sqm_reuse\": false\n    },"),
             std::string::npos)

@@ -26,6 +26,9 @@ std::string SettingsKey(const RenderSettings& settings) {
     if (s.method == Method::kSqm) key += fmt::format(":{}:{}", s.sqm_depth, s.sqm_reuse);
     key += ';';
   }
+  // Independent adds nothing, so references cached before the sampler choice stay valid.
+  if (settings.sampler != SampleSequence::kIndependent)
+    key += fmt::format("sampler:{};", SamplerName(settings.sampler));
   return key;
 }
 

@@ -109,8 +109,18 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   ExpectObject(value, "\"render\"");
   std::vector<std::string_view> effects;
   for (Effect effect : kAllEffects) effects.push_back(EffectName(effect));
+  effects.push_back("sampler");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
+  if (const LocatedValue* sampler = object.Optional("sampler")) {
+    const std::string& name = ExpectString(*sampler, "render \"sampler\"");
+    const std::optional<SampleSequence> parsed = ParseSampler(name);
+    if (!parsed) {
+      sampler->Fail(
+          fmt::format("unknown sampler {}; samplers are \"independent\", \"sobol\"", Quoted(name)));
+    }
+    render.sampler = *parsed;
+  }
   for (Effect effect : kAllEffects) {
     if (const LocatedValue* settings = object.Optional(EffectName(effect))) {
       ReadEffect(*settings, effect, render[effect]);

@@ -119,6 +119,7 @@ std::string SceneToJson(const SceneDescription& scene) {
   root["max_depth"] = scene.max_depth;
 
   OrderedJson render = OrderedJson::object();
+  render["sampler"] = std::string(SamplerName(scene.render.sampler));
   for (Effect effect : kAllEffects) {
     const EffectSettings& settings = scene.render[effect];
     const std::string_view method = MethodName(effect, settings.method);
