@@ -158,6 +158,7 @@ TEST_P(ExactLaw, MeanOverSeedsIsTheMethodsExactExpectation) {
   constexpr int kRays = 32, kSeeds = 4000;
   const Scene scene(c.glossy ? GlossyQuadrantScene() : EdgeWithSpeckScene());
   RenderSettings settings;
+  settings.sampler = SampleSequence::kIndependent;  // the exact law assumes independent samples
   Law law;
   double exact;
   if (c.glossy) {

@@ -152,7 +152,10 @@ ErrorStats ColumnErrors(const Scene& scene, Method method, int rays, int seeds,
   ErrorStats stats;
   double variance_sum = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const RenderResult r = RenderWith(scene, WithEffect(Effect::kAa, method, rays), seed);
+    // Independent samples: the variance law c (1 - c) / N below is theirs.
+    RenderSettings settings = WithEffect(Effect::kAa, method, rays);
+    settings.sampler = SampleSequence::kIndependent;
+    const RenderResult r = RenderWith(scene, settings, seed);
     for (int y = 0; y < kColumnHeight; ++y) {
       const double c = kColumnEdge.Coverage(0, y);
       stats.Add(r.film.colour(0, y).x - c);

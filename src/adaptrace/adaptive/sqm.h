@@ -68,7 +68,7 @@ class StratifiedQuadrants {
   using Value = typename Domain::Value;
 
   StratifiedQuadrants(Domain& domain, const SqmSettings& settings, const RandomStream& random)
-      : domain_(domain), settings_(settings), random_(random) {}
+      : domain_(domain), settings_(settings), random_(random.Independent()) {}
 
   Value Estimate(SqmResult* result) {
     result_ = result;
@@ -109,6 +109,8 @@ class StratifiedQuadrants {
 
   Domain& domain_;
   SqmSettings settings_;
+  // Independent whatever the sampler: node ids are not sequence indices, the quadrants
+  // themselves stratify, and a reused parent sample must be uniform in its sub-quadrant.
   RandomStream random_;
   SqmResult* result_ = nullptr;
 };

@@ -52,7 +52,7 @@ struct RenderSettings {
   EffectSettings motion{Method::kBaseline, 256, 0.01f};
   EffectSettings dof{Method::kBaseline, 256, 0.05f};
   // Where every domain's samples come from (pixel position, lens, time, light, lobe).
-  SampleSequence sampler = SampleSequence::kIndependent;
+  SampleSequence sampler = SampleSequence::kSobol;
 
   EffectSettings& operator[](Effect e);
   const EffectSettings& operator[](Effect e) const;

@@ -77,6 +77,13 @@ class RandomStream {
     if (first_dimension != 0) bits = HashCombine(bits, first_dimension);
     return {ToUnit(bits), ToUnit(bits << 24)};
   }
+  // The same stream with independent samples, whatever the sampler: for sample ids that are
+  // not a sequence's indices (SQM's quadrant nodes).
+  constexpr RandomStream Independent() const {
+    RandomStream stream = *this;
+    stream.sequence_ = SampleSequence::kIndependent;
+    return stream;
+  }
   constexpr uint64_t key() const { return key_; }
   constexpr SampleSequence sequence() const { return sequence_; }
 
