@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -15,7 +15,7 @@
 
 #include <cmath>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
@@ -67,7 +67,7 @@ struct AcneCase {
   float fov = 40;
 };
 
-std::string CaseName(const ::testing::TestParamInfo<AcneCase>& info) { return info.param.name; }
+using testing::CaseName;
 void PrintTo(const AcneCase& c, std::ostream* os) { *os << c.name; }
 
 SceneDescription CaseScene(const AcneCase& c, const Material& material) {

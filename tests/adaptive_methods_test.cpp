@@ -36,52 +36,25 @@
 #include <utility>
 #include <vector>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
 
-constexpr double kSigmas = 4;
+using testing::Emitter;
+using testing::ExpectFilmSumsToTotals;
+using testing::FilmToPlane;
+using testing::kGrey;
+using testing::kLight;
+using testing::kSigmas;
+using testing::Moments;
+using testing::PointAt;
+using testing::RenderWith;
+using testing::SameBits;
 
-// Mean of a sample, with its standard error.
-class Moments {
- public:
-  void Add(double v) { sum_ += v, sum2_ += v * v, ++n_; }
-  double mean() const { return sum_ / n_; }
-  double standard_error() const {
-    return std::sqrt(std::max(0.0, (sum2_ - sum_ * sum_ / n_) / (n_ - 1)) / n_);
-  }
-
- private:
-  double sum_ = 0, sum2_ = 0;
-  int64_t n_ = 0;
-};
-
-Material Emitter(Rgb radiance = Rgb(1.0f)) {
-  return Material{.name = "emitter", .diffuse = Rgb(0.0f), .emission = radiance};
-}
 Material Black() { return Material{.name = "black", .diffuse = Rgb(0.0f)}; }
 
-RenderResult RenderWith(const Scene& scene, const RenderSettings& settings, uint64_t seed,
-                        int threads = 1, int tile_size = 16) {
-  RenderOptions options;
-  options.settings = settings;
-  options.threads = threads;
-  options.tile_size = tile_size;
-  options.seed = seed;
-  return Render(scene, options);
-}
-
-bool SameBits(const Rgb& a, const Rgb& b) { return std::memcmp(&a, &b, sizeof(Rgb)) == 0; }
-
 std::string Str(const Rgb& c) { return fmt::format("({}, {}, {})", c.x, c.y, c.z); }
-
-// Where the pinhole ray through `film` meets the plane z = -depth in front of the test
-// camera (at the origin, looking down -z).
-Vec3 FilmToPlane(const Camera& camera, Vec2 film, float depth) {
-  const Ray r = camera.GenerateRay({film});
-  return r.origin + r.direction * (depth / -r.direction.z);
-}
 
 // An emitter (radiance 1) covering the film right of the vertical line x = edge_x, on a
 // black background.
@@ -116,31 +89,6 @@ RenderSettings AaSettings(Method method, int rays, float eps = 0.05f, int depth 
   RenderSettings settings;
   settings.aa = {method, rays, eps, depth, reuse};
   return settings;
-}
-
-// The per-pixel counts in the film add up to the render's totals.
-void ExpectFilmSumsToTotals(const RenderResult& result) {
-  const Film& film = result.film;
-  RenderCounts sum;
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) {
-      sum.rays += film.rays(x, y);
-      for (Effect e : kAllEffects)
-        if (film.tracks(e)) sum.effect(e) += film.effect(e, x, y);
-    }
-  EXPECT_EQ(sum.rays.camera, result.counts.rays.camera);
-  EXPECT_EQ(sum.rays.shadow, result.counts.rays.shadow);
-  EXPECT_EQ(sum.rays.reflection, result.counts.rays.reflection);
-  EXPECT_EQ(sum.rays.refraction, result.counts.rays.refraction);
-  EXPECT_EQ(sum.rays.total(), result.rays().total());
-  for (Effect e : kAllEffects) {
-    if (!film.tracks(e)) continue;
-    EXPECT_EQ(sum.effect(e).points, result.counts.effect(e).points) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).rays, result.counts.effect(e).rays) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).refined, result.counts.effect(e).refined) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).max_rays_per_point, result.counts.effect(e).max_rays_per_point)
-        << EffectName(e);
-  }
 }
 
 // ----------------------------------------------------------------------------------------
@@ -214,25 +162,13 @@ INSTANTIATE_TEST_SUITE_P(
                                       5}),
     [](const auto& info) { return info.param.name; });
 
-// Soft shadows at one shading point through DirectLighting: a quad light (facing down) and
-// a large occluder in the plane y = 1 covering x in [0, 10]. From (-3, 0, 0) all of the
-// light is visible, from (5, 0, 0) none of it, from (0, 0, 0) half.
-const QuadLight kLight{{-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, Rgb(3.0f, 2.0f, 1.0f)};
-const Material kGrey{.name = "grey", .diffuse = Rgb(0.8f, 0.6f, 0.4f)};
+// Soft shadows at one shading point through DirectLighting, under testing::kLight with its
+// occluder: from (-3, 0, 0) all of the light is visible, from (5, 0, 0) none of it, from
+// (0, 0, 0) half.
 const Vec3 kUp{0, 1, 0};
 const Vec3 kLitPoint{-3, 0, 0}, kUmbraPoint{5, 0, 0}, kPenumbraPoint{0, 0, 0};
 
-SceneDescription OccluderScene() {
-  SceneDescription d = testing::EmptyScene();
-  d.materials = {kGrey};
-  d.quad_lights.push_back(kLight);
-  d.quads.push_back({{0, 1, -10}, {0, 0, 20}, {10, 0, 0}, 0});
-  return d;
-}
-
-ShadingPoint PointAt(const Vec3& p, const Vec3& n, const Material& m) {
-  return {p, n, p, n, &m, 0.0f};
-}
+SceneDescription OccluderScene() { return testing::LightScene(true); }
 
 class PenumbraTest : public ::testing::TestWithParam<Method> {};
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
@@ -15,9 +15,7 @@ using testing::FreshFolder;
 using testing::OutputFileCount;
 using testing::RunCli;
 
-void WriteScene(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+const auto& WriteScene = testing::WriteText;
 
 const char* const kSmallScene = R"({
   "camera": {"eye": [0, 1, 4], "target": [0, 0.5, 0], "up": [0, 1, 0], "fov": 45},

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -22,26 +22,24 @@
 #include <string>
 #include <vector>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
 
-constexpr double kSigmas = 4;  // two-sided: a correct estimator fails with probability 6e-5
+using testing::CaseName;
+using testing::Emitter;
+using testing::ExpectFilmSumsToTotals;
+using testing::FilmToPlane;
+using testing::kGrey;
+using testing::kLight;
+using testing::kSigmas;
+using testing::LightScene;
+using testing::Moments;
+using testing::PointAt;
+using testing::RenderWith;
+
 constexpr double kPiDouble = 3.14159265358979323846;
-
-// Mean of a sample, with its standard error.
-class Moments {
- public:
-  void Add(double v) { sum_ += v, sum2_ += v * v, ++n_; }
-  double mean() const { return sum_ / n_; }
-  double variance() const { return std::max(0.0, (sum2_ - sum_ * sum_ / n_) / (n_ - 1)); }
-  double standard_error() const { return std::sqrt(variance() / n_); }
-
- private:
-  double sum_ = 0, sum2_ = 0;
-  int64_t n_ = 0;
-};
 
 // Errors of many independent estimates: bias and mean squared error, each with its
 // standard error.
@@ -64,18 +62,6 @@ Ratio RmseRatio(const ErrorStats& a, const ErrorStats& b) {
   return {r, 0.5 * r * std::sqrt(rel_a * rel_a + rel_b * rel_b)};
 }
 
-Material Emitter() {
-  return Material{.name = "emitter", .diffuse = Rgb(0.0f), .emission = Rgb(1.0f)};
-}
-
-RenderResult RenderWith(const Scene& scene, const RenderSettings& settings, uint64_t seed) {
-  RenderOptions options;
-  options.settings = settings;
-  options.threads = 1;
-  options.seed = seed;
-  return Render(scene, options);
-}
-
 RenderSettings WithEffect(Effect effect, Method method, int rays) {
   RenderSettings settings;
   settings[effect].method = method;
@@ -83,43 +69,13 @@ RenderSettings WithEffect(Effect effect, Method method, int rays) {
   return settings;
 }
 
-// The per-pixel counts in the film add up to the render's totals.
-void ExpectFilmSumsToTotals(const RenderResult& result) {
-  const Film& film = result.film;
-  RenderCounts sum;
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) {
-      sum.rays += film.rays(x, y);
-      for (Effect e : kAllEffects)
-        if (film.tracks(e)) sum.effect(e) += film.effect(e, x, y);
-    }
-  EXPECT_EQ(sum.rays.camera, result.counts.rays.camera);
-  EXPECT_EQ(sum.rays.shadow, result.counts.rays.shadow);
-  EXPECT_EQ(sum.rays.reflection, result.counts.rays.reflection);
-  EXPECT_EQ(sum.rays.refraction, result.counts.rays.refraction);
-  for (Effect e : kAllEffects) {
-    if (!film.tracks(e)) continue;
-    EXPECT_EQ(sum.effect(e).points, result.counts.effect(e).points) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).rays, result.counts.effect(e).rays) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).refined, result.counts.effect(e).refined) << EffectName(e);
-    EXPECT_EQ(sum.effect(e).max_rays_per_point, result.counts.effect(e).max_rays_per_point)
-        << EffectName(e);
-  }
-}
-
 // ----------------------------------------------------------------------------------------
 // Antialiasing: an emitter (radiance 1) behind a straight edge, black elsewhere. A pixel's
 // value estimates the fraction of it the emitter covers; with N uniform samples it is a
 // binomial mean, variance c (1 - c) / N.
 
-// Where the pinhole ray through `film` meets the plane `depth` in front of the test camera
-// (at the origin, looking down -z). The map is affine, so a parallelogram on the film is a
-// parallelogram on the plane.
-Vec3 FilmToPlane(const Camera& camera, Vec2 film, float depth) {
-  const Ray r = camera.GenerateRay({film});
-  return r.origin + r.direction * (depth / -r.direction.z);
-}
-
+// FilmToPlane, from film to a plane in front of the test camera, is affine: a parallelogram
+// on the film is a parallelogram on the plane.
 // The emitter covers film positions right of the line x = x0 + slope * y.
 struct Edge {
   float x0, slope;
@@ -246,17 +202,8 @@ TEST(Antialiasing, RmseShrinksLikeOneOverSqrtNAndStratifiedDoesBetter) {
 // uniform light points: mean f + b / N + O(1/N^2), variance s^2 / N + O(1/N^2), with
 //   s^2 = E[g^2 (V - f)^2] / E[g]^2,   b = -E[g^2 (V - f)] / E[g]^2.
 
-const QuadLight kLight{{-1, 2, -1}, {2, 0, 0}, {0, 0, 2}, Rgb(3.0f, 2.0f, 1.0f)};  // faces down
-const Material kGrey{.name = "grey", .diffuse = Rgb(0.8f, 0.6f, 0.4f)};
-
-// kLight, and optionally a large occluder in the plane y = 1 covering x >= 0.
-SceneDescription LightScene(bool occluder) {
-  SceneDescription d = testing::EmptyScene();
-  d.materials = {kGrey};
-  d.quad_lights.push_back(kLight);
-  if (occluder) d.quads.push_back({{0, 1, -10}, {0, 0, 20}, {10, 0, 0}, 0});
-  return d;
-}
+// testing::LightScene: kLight (facing down), and optionally the occluder in the plane y = 1
+// covering x in [0, 10].
 
 bool OccluderBlocks(const Vec3& p, const Vec3& q) {
   const double t = (1.0 - p.y) / (q.y - p.y);  // where p -> q crosses y = 1
@@ -303,17 +250,12 @@ Visibility QuadratureVisibility(const Vec3& p, const Vec3& n, bool occluder) {
   return result;
 }
 
-ShadingPoint PointAt(const Vec3& p, const Vec3& n, const Material& m) {
-  return {p, n, p, n, &m, 0.0f};
-}
-
 struct ShadingCase {
   std::string name;
   Vec3 point, normal;
 };
 
 void PrintTo(const ShadingCase& c, std::ostream* os) { *os << c.name; }
-std::string CaseName(const ::testing::TestParamInfo<ShadingCase>& info) { return info.param.name; }
 
 class UnoccludedQuadLight : public ::testing::TestWithParam<ShadingCase> {};
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "../fuzz/fuzz_targets.h"
+#include "test_support.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #include <sanitizer/lsan_interface.h>
@@ -38,10 +39,7 @@ namespace fs = std::filesystem;
 
 const fs::path kFuzzData = fs::path(ADAPTRACE_TEST_DATA) / "fuzz";
 
-std::string ReadBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+const auto& ReadBytes = testing::ReadText;
 
 // Allocations made while one lives are not reported as leaks (no-op without LSan).
 class LeakCheckPause {

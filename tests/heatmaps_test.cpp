@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

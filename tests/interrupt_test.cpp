@@ -12,7 +12,7 @@
 #include <chrono>
 #include <thread>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 extern char** environ;
 

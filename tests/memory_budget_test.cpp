@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
@@ -301,11 +303,6 @@ struct CliResult {
   std::string out, err;
 };
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 class DiffCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -316,15 +313,8 @@ class DiffCommandTest : public ::testing::Test {
   }
 
   CliResult Run(const std::string& arguments) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = "'" + std::string(ADAPTRACE_CLI) + "' " + arguments + " > '" +
-                                out.string() + "' 2> '" + err.string() + "'";
-    const int raw = std::system(command.c_str());
-    CliResult result;
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    result.out = ReadText(out);
-    result.err = ReadText(err);
-    return result;
+    const testing::CliRun run = testing::RunCli(arguments, dir_);
+    return {run.exit_code, run.out, run.err};
   }
 
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }

@@ -16,27 +16,15 @@
 #include <limits>
 #include <string>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
 constexpr int kLanes = Accelerator::kPacketSize;
 
-bool SameBits(const Rgb& a, const Rgb& b) { return std::memcmp(&a, &b, sizeof(Rgb)) == 0; }
-
-void ExpectSameCounts(const PixelCounts& a, const PixelCounts& b, const std::string& where) {
-  EXPECT_EQ(a.rays.camera, b.rays.camera) << where;
-  EXPECT_EQ(a.rays.shadow, b.rays.shadow) << where;
-  EXPECT_EQ(a.rays.reflection, b.rays.reflection) << where;
-  EXPECT_EQ(a.rays.refraction, b.rays.refraction) << where;
-  EXPECT_EQ(a.nonfinite, b.nonfinite) << where;
-  for (int e = 0; e < kEffectCount; ++e) {
-    EXPECT_EQ(a.effects[e].points, b.effects[e].points) << where << " effect " << e;
-    EXPECT_EQ(a.effects[e].refined, b.effects[e].refined) << where << " effect " << e;
-    EXPECT_EQ(a.effects[e].rays, b.effects[e].rays) << where << " effect " << e;
-    EXPECT_EQ(a.effects[e].max_rays_per_point, b.effects[e].max_rays_per_point)
-        << where << " effect " << e;
-  }
-}
+using testing::ExpectSameCounts;
+using testing::SameBits;
 
 // The default scene with what it lacks for this test: a point light, a second quad light
 // tilted so that many points see it partly or wholly below their horizon, and a glass ball.

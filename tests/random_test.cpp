@@ -7,13 +7,72 @@
 namespace adaptrace {
 namespace {
 
-TEST(RandomStream, UniformIsInUnitInterval) {
-  RandomStream stream(42);
-  for (int i = 0; i < 1000; ++i) {
-    const float u = stream.Uniform(i);
-    EXPECT_GE(u, 0.0f);
-    EXPECT_LT(u, 1.0f);
+// Chi-square of n pairs (a(i), b(i)) over 16 x 16 equal cells of the unit square: for
+// independent uniform a and b it has 255 degrees of freedom (mean 255, sd 22.6).
+template <class A, class B>
+double PairChiSquare(int n, A a, B b) {
+  constexpr int kCells = 16;
+  std::array<int, kCells * kCells> cells{};
+  for (int i = 0; i < n; ++i) {
+    const float u = a(i), v = b(i);
+    ++cells.at(static_cast<size_t>(v * kCells) * kCells + static_cast<size_t>(u * kCells));
   }
+  const double expected = static_cast<double>(n) / (kCells * kCells);
+  double chi2 = 0;
+  for (int c : cells) chi2 += (c - expected) * (c - expected) / expected;
+  return chi2;
+}
+
+// Uniform draws, at a fixed key, from every stream a render uses: across sample indices,
+// dimensions, child streams and neighbouring pixels' streams, each pair must look like two
+// independent uniform numbers. A stream that ignored its index, dimension, tag or pixel
+// would give the same or a correlated number on both sides, and a biased mixer uneven cells.
+TEST(RandomStream, UniformIsUniformAndIndependentAcrossIndicesDimensionsAndStreams) {
+  constexpr int kSamples = 100000;
+  const RandomStream stream(42);
+  const RandomStream child1 = stream.Child(1), child2 = stream.Child(2);
+  const RandomStream pixel = PixelStream(3, 10, 20), right = PixelStream(3, 11, 20),
+                     below = PixelStream(3, 10, 21), reseeded = PixelStream(4, 10, 20);
+
+  // The mean and variance of one dimension: 1/2 and 1/12, with standard errors
+  // 0.289 / sqrt(n) = 9.1e-4 and 0.0745 / sqrt(n) = 2.4e-4; 5 of them as the tolerance.
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double u = stream.Uniform(i);
+    sum += u, sum2 += u * u;
+  }
+  const double mean = sum / kSamples, variance = sum2 / kSamples - mean * mean;
+  EXPECT_NEAR(mean, 0.5, 5 * 9.1e-4);
+  EXPECT_NEAR(variance, 1.0 / 12, 5 * 2.4e-4);
+
+  // Chi-square bounds at p = 1e-5 on either side for 255 degrees of freedom (Wilson-Hilferty):
+  // too even is as suspicious as too uneven.
+  const auto expect_independent = [&](const char* what, auto a, auto b) {
+    const double chi2 = PairChiSquare(kSamples, a, b);
+    EXPECT_LT(chi2, 363.0) << what;
+    EXPECT_GT(chi2, 170.0) << what;
+  };
+  expect_independent(
+      "dimensions 0 and 1 of one sample", [&](int i) { return stream.Uniform(i, 0); },
+      [&](int i) { return stream.Uniform(i, 1); });
+  expect_independent(
+      "consecutive samples", [&](int i) { return stream.Uniform(2 * i); },
+      [&](int i) { return stream.Uniform(2 * i + 1); });
+  expect_independent(
+      "a stream and its child", [&](int i) { return stream.Uniform(i); },
+      [&](int i) { return child1.Uniform(i); });
+  expect_independent(
+      "two children", [&](int i) { return child1.Uniform(i); },
+      [&](int i) { return child2.Uniform(i); });
+  expect_independent(
+      "horizontally neighbouring pixels", [&](int i) { return pixel.Uniform(i); },
+      [&](int i) { return right.Uniform(i); });
+  expect_independent(
+      "vertically neighbouring pixels", [&](int i) { return pixel.Uniform(i); },
+      [&](int i) { return below.Uniform(i); });
+  expect_independent(
+      "one pixel under two seeds", [&](int i) { return pixel.Uniform(i); },
+      [&](int i) { return reseeded.Uniform(i); });
 }
 
 // Uniform2D takes both numbers from one hash: they must still be uniform and independent.

@@ -2,6 +2,8 @@
 #include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
@@ -22,19 +24,7 @@ PixelCounts RandomCounts(const RandomStream& random, int pixel) {
   return counts;
 }
 
-void ExpectEqual(const PixelCounts& a, const PixelCounts& b) {
-  EXPECT_EQ(a.rays.camera, b.rays.camera);
-  EXPECT_EQ(a.rays.shadow, b.rays.shadow);
-  EXPECT_EQ(a.rays.reflection, b.rays.reflection);
-  EXPECT_EQ(a.rays.refraction, b.rays.refraction);
-  for (int e = 0; e < kEffectCount; ++e) {
-    EXPECT_EQ(a.effects[e].points, b.effects[e].points) << e;
-    EXPECT_EQ(a.effects[e].refined, b.effects[e].refined) << e;
-    EXPECT_EQ(a.effects[e].rays, b.effects[e].rays) << e;
-    EXPECT_EQ(a.effects[e].max_rays_per_point, b.effects[e].max_rays_per_point) << e;
-  }
-  EXPECT_EQ(a.nonfinite, b.nonfinite);
-}
+using testing::ExpectSameCounts;
 
 TEST(PixelCountsSum, EqualsAddingThePixelsOneByOne) {
   const RandomStream random(17);
@@ -46,7 +36,7 @@ TEST(PixelCountsSum, EqualsAddingThePixelsOneByOne) {
       expected += counts;
       sum.Add(counts);
     }
-    ExpectEqual(sum.Sum(), expected);
+    ExpectSameCounts(sum.Sum(), expected);
   }
 }
 

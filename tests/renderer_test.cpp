@@ -7,6 +7,8 @@
 
 #include <cstring>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
@@ -16,13 +18,7 @@ SceneDescription SmallDefaultScene() {
   return scene;
 }
 
-bool SameBits(const Film& a, const Film& b) {
-  if (a.width() != b.width() || a.height() != b.height()) return false;
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x)
-      if (std::memcmp(&a.colour(x, y), &b.colour(x, y), sizeof(Rgb)) != 0) return false;
-  return true;
-}
+using testing::SameBits;
 
 TEST(Renderer, ImageIsBitIdenticalForOneAndTwoThreadsAndAnyTileSize) {
   const Scene scene(SmallDefaultScene());

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
@@ -19,16 +21,9 @@ namespace fs = std::filesystem;
 
 constexpr char kFileName[] = "test.json";
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+using testing::CaseName;
+using testing::ReadText;
+using testing::WriteText;
 
 // A fresh folder per test, since CTest runs tests in parallel.
 fs::path TestFolder() {
@@ -100,8 +95,6 @@ struct BadInput {
 };
 
 void PrintTo(const BadInput& input, std::ostream* out) { *out << input.name; }
-
-std::string CaseName(const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; }
 
 void ExpectLocatedError(const std::string& message, const MarkedText& marked,
                         const std::vector<std::string>& keywords) {
@@ -874,82 +867,51 @@ INSTANTIATE_TEST_SUITE_P(All, BadScene, ::testing::ValuesIn(kBadScenes), CaseNam
 
 // ---- Writing scenes --------------------------------------------------------------------
 
-void ExpectSameScene(const SceneDescription& a, const SceneDescription& b) {
-  EXPECT_VEC3_EQ(a.camera.eye, b.camera.eye);
-  EXPECT_VEC3_EQ(a.camera.target, b.camera.target);
-  EXPECT_VEC3_EQ(a.camera.up, b.camera.up);
-  EXPECT_EQ(a.camera.vertical_fov_degrees, b.camera.vertical_fov_degrees);
-  EXPECT_EQ(a.camera.aperture_radius, b.camera.aperture_radius);
-  EXPECT_EQ(a.camera.focus_distance, b.camera.focus_distance);
-  EXPECT_EQ(a.camera.shutter_open, b.camera.shutter_open);
-  EXPECT_EQ(a.camera.shutter_close, b.camera.shutter_close);
-  EXPECT_EQ(a.image.width, b.image.width);
-  EXPECT_EQ(a.image.height, b.image.height);
-  EXPECT_VEC3_EQ(a.background, b.background);
-  EXPECT_VEC3_EQ(a.ambient, b.ambient);
-  EXPECT_EQ(a.max_depth, b.max_depth);
-  ExpectSameRender(a.render, b.render);
+// SceneToJson does not write where a scene and its meshes came from (the scene's name, the
+// meshes' sources): a scene read back takes them from the original, so that == compares
+// what a file holds.
+SceneDescription WithOriginsOf(SceneDescription reread, const SceneDescription& original) {
+  reread.name = original.name;
+  for (size_t i = 0; i < reread.meshes.size() && i < original.meshes.size(); ++i)
+    reread.meshes[i].source = original.meshes[i].source;
+  return reread;
+}
 
-  ASSERT_EQ(a.materials.size(), b.materials.size());
-  for (size_t i = 0; i < a.materials.size(); ++i) {
-    SCOPED_TRACE("material " + a.materials[i].name);
-    const Material &x = a.materials[i], &y = b.materials[i];
-    EXPECT_EQ(x.name, y.name);
-    EXPECT_VEC3_EQ(x.diffuse, y.diffuse);
-    EXPECT_VEC3_EQ(x.specular, y.specular);
-    EXPECT_EQ(x.shininess, y.shininess);
-    EXPECT_VEC3_EQ(x.reflective, y.reflective);
-    EXPECT_VEC3_EQ(x.emission, y.emission);
-    EXPECT_EQ(x.roughness, y.roughness);
-    EXPECT_VEC3_EQ(x.transmissive, y.transmissive);
-    EXPECT_EQ(x.ior, y.ior);
+// a == b, or a failure showing the lines in which their SceneToJson differ. The writer
+// prints every float so that it reads back the same (only -0 comes back as 0, and == holds
+// for those), so any difference in what it writes shows there.
+::testing::AssertionResult SameScene(const SceneDescription& a, const SceneDescription& b) {
+  if (a == b) return ::testing::AssertionSuccess();
+  const auto lines = [](const SceneDescription& scene) {
+    std::vector<std::string> result;
+    std::stringstream in(SceneToJson(scene));
+    for (std::string line; std::getline(in, line);) result.push_back(line);
+    return result;
+  };
+  const std::vector<std::string> x = lines(a), y = lines(b);
+  ::testing::AssertionResult failure = ::testing::AssertionFailure();
+  failure << "the scenes differ; SceneToJson has " << x.size() << " and " << y.size() << " lines";
+  int shown = 0;
+  for (size_t i = 0; i < std::max(x.size(), y.size()) && shown < 10; ++i) {
+    const std::string none = "(no line)";
+    const std::string& u = i < x.size() ? x[i] : none;
+    const std::string& v = i < y.size() ? y[i] : none;
+    if (u == v) continue;
+    failure << "\n  line " << i + 1 << ":\n    " << u << "\n    " << v;
+    ++shown;
   }
-  ASSERT_EQ(a.spheres.size(), b.spheres.size());
-  for (size_t i = 0; i < a.spheres.size(); ++i) {
-    EXPECT_VEC3_EQ(a.spheres[i].center, b.spheres[i].center);
-    EXPECT_EQ(a.spheres[i].radius, b.spheres[i].radius);
-    EXPECT_EQ(a.spheres[i].material, b.spheres[i].material);
-    EXPECT_VEC3_EQ(a.spheres[i].velocity, b.spheres[i].velocity);
+  if (shown == 0) {
+    failure << ", the same; they differ in what it does not write (the name, mesh sources, "
+               "or render keys an effect does not take)";
   }
-  ASSERT_EQ(a.quads.size(), b.quads.size());
-  for (size_t i = 0; i < a.quads.size(); ++i) {
-    EXPECT_VEC3_EQ(a.quads[i].corner, b.quads[i].corner);
-    EXPECT_VEC3_EQ(a.quads[i].edge_u, b.quads[i].edge_u);
-    EXPECT_VEC3_EQ(a.quads[i].edge_v, b.quads[i].edge_v);
-    EXPECT_EQ(a.quads[i].material, b.quads[i].material);
-    EXPECT_VEC3_EQ(a.quads[i].velocity, b.quads[i].velocity);
-  }
-  ASSERT_EQ(a.meshes.size(), b.meshes.size());
-  for (size_t i = 0; i < a.meshes.size(); ++i) {
-    SCOPED_TRACE("mesh " + a.meshes[i].source);
-    const TriangleMesh &x = a.meshes[i], &y = b.meshes[i];
-    ASSERT_EQ(x.positions.size(), y.positions.size());
-    for (size_t p = 0; p < x.positions.size(); ++p) EXPECT_VEC3_EQ(x.positions[p], y.positions[p]);
-    ASSERT_EQ(x.normals.size(), y.normals.size());
-    for (size_t n = 0; n < x.normals.size(); ++n) EXPECT_VEC3_EQ(x.normals[n], y.normals[n]);
-    EXPECT_EQ(x.triangles, y.triangles);
-    EXPECT_EQ(x.material, y.material);
-    EXPECT_VEC3_EQ(x.velocity, y.velocity);
-  }
-  ASSERT_EQ(a.point_lights.size(), b.point_lights.size());
-  for (size_t i = 0; i < a.point_lights.size(); ++i) {
-    EXPECT_VEC3_EQ(a.point_lights[i].position, b.point_lights[i].position);
-    EXPECT_VEC3_EQ(a.point_lights[i].intensity, b.point_lights[i].intensity);
-  }
-  ASSERT_EQ(a.quad_lights.size(), b.quad_lights.size());
-  for (size_t i = 0; i < a.quad_lights.size(); ++i) {
-    EXPECT_VEC3_EQ(a.quad_lights[i].corner, b.quad_lights[i].corner);
-    EXPECT_VEC3_EQ(a.quad_lights[i].edge_u, b.quad_lights[i].edge_u);
-    EXPECT_VEC3_EQ(a.quad_lights[i].edge_v, b.quad_lights[i].edge_v);
-    EXPECT_VEC3_EQ(a.quad_lights[i].radiance, b.quad_lights[i].radiance);
-  }
+  return failure;
 }
 
 TEST(SceneToJson, ExampleRoundTrips) {
   const SceneDescription original = LoadSceneFile(ExampleSceneInFolder());
   const std::string json = SceneToJson(original);
   const SceneDescription reread = ParseSceneText(json, "written.json", ".");
-  ExpectSameScene(reread, original);
+  EXPECT_TRUE(SameScene(WithOriginsOf(reread, original), original));
   EXPECT_EQ(SceneToJson(reread), json);  // and writing is stable
 }
 
@@ -966,7 +928,7 @@ TEST(SceneToJson, AwkwardNumbersRoundTripExactly) {
   mesh.triangles = {{0, 1, 2}, {2, 1, 0}};
   scene.meshes.push_back(mesh);
   const SceneDescription reread = ParseSceneText(SceneToJson(scene), "written.json", ".");
-  ExpectSameScene(reread, scene);
+  EXPECT_TRUE(SameScene(WithOriginsOf(reread, scene), scene));
 }
 
 TEST(SceneToJson, RenderSettingsRoundTrip) {
@@ -978,7 +940,7 @@ TEST(SceneToJson, RenderSettingsRoundTrip) {
   scene.render.dof = {Method::kUniform, 33};
   const std::string json = SceneToJson(scene);
   const SceneDescription reread = ParseSceneText(json, "written.json", ".");
-  ExpectSameRender(reread.render, scene.render);
+  EXPECT_TRUE(SameScene(WithOriginsOf(reread, scene), scene));
   EXPECT_EQ(SceneToJson(reread), json);
 
   // Every method of every effect, by name.

@@ -6,7 +6,7 @@
 #include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

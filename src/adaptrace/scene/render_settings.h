@@ -35,6 +35,7 @@ struct EffectSettings {
   float eps = 0.05f;       // the paper's epsilon: colour difference that triggers refinement
   int sqm_depth = 3;       // SQM: levels of quadrant recursion below the first 4 samples
   bool sqm_reuse = false;  // SQM: keep the parent level's samples (the paper discards them)
+  bool operator==(const EffectSettings&) const = default;
 };
 
 struct RenderSettings {
@@ -43,6 +44,7 @@ struct RenderSettings {
   EffectSettings glossy{Method::kOff, 256, 0.05f};
   EffectSettings motion{Method::kOff, 256, 0.01f};
   EffectSettings dof{Method::kOff, 256, 0.05f};
+  bool operator==(const RenderSettings&) const = default;
 
   EffectSettings& operator[](Effect e);
   const EffectSettings& operator[](Effect e) const;

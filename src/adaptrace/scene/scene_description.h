@@ -1,6 +1,7 @@
 #pragma once
 // The scene as plain data: what a scene file, a built-in scene or a test describes.
 // Nothing here knows about Embree; Scene (scene.h) turns this into something renderable.
+// Every struct compares member by member (floats with ==, so -0 equals 0).
 
 #include <adaptrace/scene/render_settings.h>
 #include <adaptrace/util/vecmath.h>
@@ -25,6 +26,7 @@ struct Material {
   float roughness = 0;     // 0 = perfect mirror; > 0 blurs reflections (glossy)
   Rgb transmissive{0.0f};  // dielectric transmittance (refraction)
   float ior = 1.5f;
+  bool operator==(const Material&) const = default;
 };
 
 // Scale, then rotate about x, y, z (degrees, in that order), then translate.
@@ -34,6 +36,7 @@ struct Transform {
   Vec3 scale{1.0f};
   Vec3 ApplyToPoint(const Vec3& p) const;
   bool IsIdentity() const;
+  bool operator==(const Transform&) const = default;
 };
 
 struct Sphere {
@@ -41,6 +44,7 @@ struct Sphere {
   float radius = 1;
   int material = 0;
   Vec3 velocity{0.0f};  // scene units per unit of shutter time (motion blur)
+  bool operator==(const Sphere&) const = default;
 };
 
 // A parallelogram: corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v.
@@ -48,6 +52,7 @@ struct Quad {
   Vec3 corner, edge_u, edge_v;
   int material = 0;
   Vec3 velocity{0.0f};
+  bool operator==(const Quad&) const = default;
 };
 
 struct TriangleMesh {
@@ -57,18 +62,21 @@ struct TriangleMesh {
   std::vector<std::array<uint32_t, 3>> triangles;
   int material = 0;
   Vec3 velocity{0.0f};
+  bool operator==(const TriangleMesh&) const = default;
 };
 
 // Radiant intensity in every direction; irradiance at distance r is intensity / r^2.
 struct PointLight {
   Vec3 position;
   Rgb intensity{1.0f};
+  bool operator==(const PointLight&) const = default;
 };
 
 // A one-sided emitter on a parallelogram, emitting towards edge_u x edge_v.
 struct QuadLight {
   Vec3 corner, edge_u, edge_v;
   Rgb radiance{1.0f};
+  bool operator==(const QuadLight&) const = default;
   Vec3 Centre() const { return corner + 0.5f * (edge_u + edge_v); }
   Vec3 Normal() const { return Normalize(Cross(edge_u, edge_v)); }
   float Area() const { return Length(Cross(edge_u, edge_v)); }
@@ -83,11 +91,13 @@ struct CameraDescription {
   float focus_distance = 0;   // 0 = distance from eye to target
   float shutter_open = 0;     // shutter interval; motion = velocity * (close - open)
   float shutter_close = 1;
+  bool operator==(const CameraDescription&) const = default;
 };
 
 struct ImageSettings {
   int width = 640;
   int height = 480;
+  bool operator==(const ImageSettings&) const = default;
 };
 
 struct SceneDescription {
@@ -105,6 +115,7 @@ struct SceneDescription {
   std::vector<TriangleMesh> meshes;
   std::vector<PointLight> point_lights;
   std::vector<QuadLight> quad_lights;
+  bool operator==(const SceneDescription&) const = default;
 
   size_t TriangleCount() const;
 
