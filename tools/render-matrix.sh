@@ -5,21 +5,35 @@
 #   tools/render-matrix.sh --compare DIR_A DIR_B        exit 1 unless every file is the same bits
 # CI renders it with the default build and with -DADAPTRACE_CPU=default and compares them.
 set -euo pipefail
+usage() {
+  echo "usage: tools/render-matrix.sh BUILD_DIR OUT_DIR | --compare DIR_A DIR_B" >&2
+  exit 2
+}
 if [ "${1:-}" = "--compare" ]; then
+  [ $# -eq 3 ] || usage
   a=$2 b=$3 status=0 n=0
+  shopt -s nullglob
   for f in "$a"/*.exr; do
     n=$((n + 1))
-    if ! cmp -s "$f" "$b/$(basename "$f")"; then
-      echo "render-matrix: $(basename "$f") differs between $a and $b" >&2
+    name=$(basename "$f")
+    if [ ! -f "$b/$name" ]; then
+      echo "render-matrix: $name is in $a but not in $b" >&2
+      status=1
+    elif ! cmp -s "$f" "$b/$name"; then
+      echo "render-matrix: $name differs between $a and $b" >&2
       status=1
     fi
   done
   [ "$n" -gt 0 ] || { echo "render-matrix: no renders in $a" >&2; exit 1; }
-  [ "$(ls "$b"/*.exr | wc -l)" -eq "$n" ] || { echo "render-matrix: $a and $b hold different sets" >&2; exit 1; }
+  for f in "$b"/*.exr; do
+    [ -f "$a/$(basename "$f")" ] || { echo "render-matrix: $(basename "$f") is in $b but not in $a" >&2; status=1; }
+  done
   [ $status -eq 0 ] && echo "render-matrix: $n renders, the same bits in $a and $b"
   exit $status
 fi
+[ $# -eq 2 ] || usage
 bin=$1/adaptrace out=$2
+[ -x "$bin" ] || { echo "render-matrix: no $bin (build it first: tools/setup.sh)" >&2; exit 1; }
 mkdir -p "$out"
 size=(--width 64 --height 48 --threads 2 -q -o "")
 run() {
