@@ -6,6 +6,10 @@
 #                              interrupts of a real process) under ThreadSanitizer, in build-tsan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = "--baseline" ]; then
+  echo "tools/test.sh: build-baseline/ has only the CLI (tools/render-matrix.sh compares it)" >&2
+  exit 2
+fi
 build_dir=$(tools/setup.sh "$@")
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
