@@ -931,6 +931,22 @@ TEST(SceneToJson, AwkwardNumbersRoundTripExactly) {
   EXPECT_TRUE(SameScene(WithOriginsOf(reread, scene), scene));
 }
 
+// SameScene's failure names the written line that differs, and what == sees beyond it.
+TEST(SceneToJson, SameSceneShowsWhatDiffers) {
+  SceneDescription a;
+  a.spheres.push_back(Sphere{.center = {0, 1, 0}, .radius = 0.5f});
+  a.materials.push_back(Material{.name = "m"});
+  SceneDescription b = a;
+  EXPECT_TRUE(SameScene(a, b));
+  b.spheres[0].radius = 0.25f;
+  const std::string message = SameScene(a, b).message();
+  EXPECT_NE(message.find("\"radius\": 0.5,"), std::string::npos) << message;
+  EXPECT_NE(message.find("\"radius\": 0.25,"), std::string::npos) << message;
+  b = a;
+  b.name = "elsewhere";
+  EXPECT_NE(std::string(SameScene(a, b).message()).find("the name"), std::string::npos);
+}
+
 TEST(SceneToJson, RenderSettingsRoundTrip) {
   SceneDescription scene;
   scene.render.aa = {Method::kSqm, 100, 0.125f, 5, true};
