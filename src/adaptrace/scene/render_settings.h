@@ -43,6 +43,7 @@ struct EffectSettings {
   float eps = 0.05f;       // the paper's epsilon: colour difference that triggers refinement
   int sqm_depth = 3;       // SQM: levels of quadrant recursion below the first 4 samples
   bool sqm_reuse = false;  // SQM: keep the parent level's samples (the paper discards them)
+  bool operator==(const EffectSettings&) const = default;
 };
 
 struct RenderSettings {
@@ -53,6 +54,7 @@ struct RenderSettings {
   EffectSettings dof{Method::kBaseline, 256, 0.05f};
   // Where every domain's samples come from (pixel position, lens, time, light, lobe).
   SampleSequence sampler = SampleSequence::kSobol;
+  bool operator==(const RenderSettings&) const = default;
 
   EffectSettings& operator[](Effect e);
   const EffectSettings& operator[](Effect e) const;
