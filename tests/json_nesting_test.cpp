@@ -10,17 +10,12 @@
 #include <functional>
 #include <string>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 std::string Repeat(std::string_view text, size_t times) {
   std::string out;

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
@@ -33,14 +34,7 @@ using testing::FreshFolder;
 using testing::ReadText;
 using testing::RunCli;
 
-std::string ErrorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "cli_support.h"
+#include "test_support.h"
 
 extern char** environ;
 
@@ -31,14 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::FreshFolder;
 
-std::string ErrorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 struct ShellRun {
   int status = -1;     // the exit status, -1 if the command did not exit

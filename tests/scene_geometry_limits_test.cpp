@@ -10,17 +10,12 @@
 #include <string>
 #include <string_view>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 std::string SceneError(const std::string& text) {
   return ErrorOf([&] { ParseSceneText(text, "limits.json", "."); });

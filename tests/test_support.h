@@ -9,6 +9,7 @@
 #include <adaptrace/render/renderer.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/scene/scene_description.h>
+#include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -22,12 +23,25 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 #include <system_error>
 #include <vector>
 
 namespace adaptrace::testing {
+
+// ---- Errors ------------------------------------------------------------------------------
+
+// The message of the InputError that `action` throws, or "(no error)".
+inline std::string ErrorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
 
 // ---- Files and folders -----------------------------------------------------------------
 
