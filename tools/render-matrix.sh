@@ -47,6 +47,10 @@ for m in hard uniform sqm fpm tpm; do run "shadows-$m" builtin:fig5 --shadows "$
 run shadows-uniform-few builtin:fig5 --shadows uniform --shadow-rays 3
 for m in mirror uniform adaptive; do run "glossy-$m" builtin:fig7 --glossy "$m" --glossy-rays 32; done
 for m in none uniform jittered adaptive; do run "motion-$m" builtin:fig8 --motion "$m" --motion-rays 16; done
-for m in none uniform; do run "dof-$m" builtin:default --dof "$m" --dof-rays 8; done
+# Depth of field needs a lens: the default scene with an aperture.
+"$bin" scene export default -o "$out/lens.json" > /dev/null
+sed -i 's/"aperture": 0,/"aperture": 0.12,/' "$out/lens.json"
+grep -q '"aperture": 0.12,' "$out/lens.json" || { echo "render-matrix: no aperture in the lens scene" >&2; exit 1; }
+for m in none uniform; do run "dof-$m" "$out/lens.json" --dof "$m" --dof-rays 8; done
 for s in default fig1 fig2 fig11 fig12; do run "scene-$s" "builtin:$s"; done
-run combined builtin:default --aa tum --shadows tpm --glossy adaptive --motion uniform --dof uniform --seed 7
+run combined "$out/lens.json" --aa tum --shadows tpm --glossy adaptive --motion uniform --dof uniform --seed 7
