@@ -12,6 +12,8 @@ if [ "${1:-}" = "--baseline" ]; then
 fi
 build_dir=$(tools/setup.sh "$@")
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+# Leaks inside assimp's readers on malformed files are assimp's (tools/lsan.supp says which).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tools/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 ctest_args=()
 if [ "${1:-}" = "--tsan" ]; then
