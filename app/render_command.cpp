@@ -53,6 +53,8 @@ struct RenderArguments {
   bool frame = false;
   std::array<EffectFlags, kEffectCount> effects;
   std::optional<std::string> sampler;
+  std::optional<std::string> light_sampling;
+  std::optional<std::string> glossy_mis;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -66,6 +68,8 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
     if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
   }
   if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
+  if (args.light_sampling) settings.light_sampling = *ParseLightSampling(*args.light_sampling);
+  if (args.glossy_mis) settings.glossy_mis = *args.glossy_mis == "on";
   ValidateRenderSettings(settings, "command line");
 }
 
@@ -87,6 +91,19 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                    "sobol (Owen-scrambled Sobol: stratified in power-of-two prefixes); "
                    "overrides the scene's render.sampler")
       ->check(CLI::IsMember({"independent", "sobol"}));
+  render
+      ->add_option("--light-sampling", args.light_sampling,
+                   "Where shadow rays aim on a quad light: area (uniform over its area) or "
+                   "solid-angle (uniform over the solid angle of its part above the point's "
+                   "horizon: exactly N rays, less noise); overrides the scene's "
+                   "render.light_sampling")
+      ->check(CLI::IsMember({"area", "solid-angle"}));
+  render
+      ->add_option("--glossy-mis", args.glossy_mis,
+                   "on: glossy points sample the lights too, combined with their lobe by "
+                   "multiple importance sampling (half the rays each); off: the lobe alone; "
+                   "overrides the scene's render.glossy_mis")
+      ->check(CLI::IsMember({"on", "off"}));
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];

@@ -991,7 +991,9 @@ TEST(SceneToJson, WritesTheRenderSection) {
   SceneDescription scene;
   scene.render.aa.method = Method::kTum;
   const std::string json = SceneToJson(scene);
-  EXPECT_NE(json.find("  \"render\": {\n    \"sampler\": \"sobol\",\n    \"aa\": {\n"
+  EXPECT_NE(json.find("  \"render\": {\n    \"sampler\": \"sobol\",\n"
+                      "    \"light_sampling\": \"solid-angle\",\n    \"glossy_mis\": true,\n"
+                      "    \"aa\": {\n"
                       "      \"method\": \"tum\",\n"
                       "      \"rays\": 256,\n      \"eps\": 0.05,\n      \"sqm_depth\": 3,\n"
                       "      \"sqm_reuse\": false\n    },"),

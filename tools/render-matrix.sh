@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Renders every method of every effect (and the built-in figure scenes) small, into a folder
 # of EXR files (colour and ray-count layers), so that two builds can be byte-compared:
-#   tools/render-matrix.sh BUILD_DIR OUT_DIR            render the matrix with BUILD_DIR/adaptrace
+#   tools/render-matrix.sh BUILD_DIR OUT_DIR [-- FLAGS] render the matrix with BUILD_DIR/adaptrace,
+#                                                       FLAGS added to every render (e.g.
+#                                                       --light-sampling area)
 #   tools/render-matrix.sh --compare DIR_A DIR_B        exit 1 unless every file is the same bits
 # CI renders it with the default build and with -DADAPTRACE_CPU=default and compares them.
 set -euo pipefail
 usage() {
-  echo "usage: tools/render-matrix.sh BUILD_DIR OUT_DIR | --compare DIR_A DIR_B" >&2
+  echo "usage: tools/render-matrix.sh BUILD_DIR OUT_DIR [-- FLAGS] | --compare DIR_A DIR_B" >&2
   exit 2
 }
 if [ "${1:-}" = "--compare" ]; then
@@ -31,15 +33,22 @@ if [ "${1:-}" = "--compare" ]; then
   [ $status -eq 0 ] && echo "render-matrix: $n renders, the same bits in $a and $b"
   exit $status
 fi
-[ $# -eq 2 ] || usage
+[ $# -ge 2 ] || usage
 bin=$1/adaptrace out=$2
+shift 2
+extra=()
+if [ $# -gt 0 ]; then
+  [ "$1" = "--" ] || usage
+  shift
+  extra=("$@")
+fi
 [ -x "$bin" ] || { echo "render-matrix: no $bin (build it first: tools/setup.sh)" >&2; exit 1; }
 mkdir -p "$out"
 size=(--width 64 --height 48 --threads 2 -q -o "")
 run() {
   local name=$1
   shift
-  "$bin" render "$@" "${size[@]}" --exr "$out/$name.exr"
+  "$bin" render "$@" "${size[@]}" ${extra[@]+"${extra[@]}"} --exr "$out/$name.exr"
 }
 for m in none uniform stratified sqm fum tum; do run "aa-$m" builtin:fig3 --aa "$m" --aa-rays 16; done
 run aa-sqm-reuse builtin:fig3 --aa sqm --aa-sqm-reuse true

@@ -41,13 +41,16 @@ void DirectLighting::UniformShadowPacket(int index, const ShadingPacket& sp, con
   constexpr int kLanes = RayPacket::kSize;
   const EffectTimer timer(EffectTimer::Bit(Effect::kShadows));
   const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3& light_normal = light_corners_[index].unit_normal;
   const int n = shadows_.rays;  // < kLanes
   // Each reaching point's samples, as EstimateQuadLight's AddUniformSamples draws them.
   std::array<std::optional<SampleBlock>, kLanes> blocks;
-  for (int i = 0; i < count; ++i)
-    if (active[i] && QuadLightReaches(light_corners_[index], sp[i].point, sp[i].normal))
-      blocks[i].emplace(light, light_normal, sp[i], paths[i].Child(streams::kShadow + index), 0, n);
+  bool by_solid_angle[kLanes];
+  for (int i = 0; i < count; ++i) {
+    if (!active[i] || !QuadLightReaches(light_corners_[index], sp[i].point, sp[i].normal)) continue;
+    const QuadLightSamples samples = SamplesOf(index, sp[i]);
+    blocks[i].emplace(samples, sp[i], paths[i].Child(streams::kShadow + index), 0, n);
+    by_solid_angle[i] = samples.by_solid_angle();
+  }
   // Their shadow rays, point after point, in full packets.
   bool occluded[kLanes][kLanes];  // [point][sample]
   RayPacket rays;
@@ -85,7 +88,7 @@ void DirectLighting::UniformShadowPacket(int index, const ShadingPacket& sp, con
     for (int j = 0; j < n; ++j)
       sums += SampleSums(sp[i], light, block.target(j) - sp[i].point,
                          {block.inverse_distance[j], block.weight[j]}, !occluded[i][j], specular);
-    const bool decided = DecideAboveHorizon(index, sp[i], sums, *counts[i]);
+    const bool decided = !by_solid_angle[i] && DecideAboveHorizon(index, sp[i], sums, *counts[i]);
     counts[i]->effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(n + decided), false);
     direct[i] += QuadLightRadiance(index, sp[i], sums);
   }

@@ -3,6 +3,7 @@
 // what Integrator::Shade gives it alone.
 #include <adaptrace/packets/shading_packet.h>
 #include <adaptrace/packets/simd_lanes.h>
+#include <adaptrace/render/glossy_light_sampling.h>
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/reflection_rays.h>
 #include <adaptrace/render/sample_streams.h>
@@ -216,7 +217,8 @@ Rgb Integrator::TraceGlossyContinuation(const Ray& ray, const ShadingPoint& sp,
 void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& sp,
                                   const Vec3& face_normal, float time, const PathState& state,
                                   const RandomStream& random, int begin, int end,
-                                  PixelCounts& counts, Rgb* colours) const {
+                                  PixelCounts& counts, Rgb* colours,
+                                  const GlossyLights* lights) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   const int n = end - begin;
   assert(n <= kMaxSortedLobeSamples);
@@ -238,7 +240,15 @@ void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& 
       paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(begin + k));
     }
     Rgb seen[kLanes];
-    TracePacket(rays, m, paths, shared, seen, {state.depth + 1, true});
+    if (!lights) {
+      TracePacket(rays, m, paths, shared, seen, {state.depth + 1, true});
+    } else {  // the hits are needed: which rays met a light
+      HitPacket hits;
+      scene_.accelerator().IntersectPacket(rays, m, &hits);
+      ShadePacket(rays, hits, m, paths, shared, seen, {state.depth + 1, true});
+      for (int j = 0; j < m; ++j)
+        if (hits.found[j] && hits.light[j] >= 0) seen[j] *= lights->LobeWeight(rays[j].direction);
+    }
     for (int j = 0; j < m; ++j) colours[order[p + j]] = seen[j];
   }
   counts.rays.reflection += static_cast<uint32_t>(n);

@@ -6,10 +6,13 @@
 #include <adaptrace/render/sample_streams.h>
 #include <adaptrace/util/effect_timer.h>
 
+#include <optional>
+
 namespace adaptrace {
 
-DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows)
-    : scene_(scene), shadows_(shadows) {
+DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows,
+                               LightSampling light_sampling)
+    : scene_(scene), shadows_(shadows), light_sampling_(light_sampling) {
   for (const QuadLight& light : scene.description().quad_lights) light_corners_.emplace_back(light);
 }
 
@@ -17,14 +20,9 @@ namespace {
 // `inverse_distance` is 1 / |target - origin|, when the caller has it (or close to it).
 bool Visible(const Accelerator& accelerator, const Vec3& origin, const Vec3& target, float time,
              PixelCounts& counts, float inverse_distance = 0) {
-  Ray shadow;
-  shadow.origin = origin;
-  shadow.direction = target - origin;
-  if (inverse_distance <= 0) inverse_distance = 1.0f / Length(shadow.direction);
-  shadow.tmax = ShadowRayEnd(MaxAbsComponent(target), inverse_distance);
-  shadow.time = time;
+  if (inverse_distance <= 0) inverse_distance = 1.0f / Length(target - origin);
   ++counts.rays.shadow;
-  return !accelerator.Occluded(shadow);
+  return !accelerator.Occluded(ShadowRayTowards(origin, target, time, inverse_distance));
 }
 
 // Visible() from one origin to up to RayPacket::kSize targets (coordinate arrays) at once,
@@ -100,10 +98,14 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
     case Method::kSqm:
       estimate = QuadrantMethod(index, sp, random(), counts);
       break;
-    default:
-      AddUniformSamples(index, sp, random(), 0, shadows_.rays, false, estimate.sums, counts);
+    default: {
+      const QuadLightSamples samples = SamplesOf(index, sp);
+      AddUniformSamples(samples, sp, random(), 0, shadows_.rays, false, estimate.sums, counts);
+      estimate.by_solid_angle = samples.by_solid_angle();
+    }
   }
-  if (!estimate.umbra) DecideAboveHorizon(index, sp, estimate.sums, counts);
+  if (!estimate.umbra && !estimate.by_solid_angle)
+    DecideAboveHorizon(index, sp, estimate.sums, counts);
   const int rays = static_cast<int>(counts.rays.shadow) - shadow_rays_before;
   counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(rays), estimate.refined);
   return estimate.umbra ? Rgb(0.0f) : QuadLightRadiance(index, sp, estimate.sums);
@@ -126,7 +128,12 @@ bool DirectLighting::DecideAboveHorizon(int index, const ShadingPoint& sp, Light
   return true;
 }
 
-void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
+QuadLightSamples DirectLighting::SamplesOf(int index, const ShadingPoint& sp) const {
+  return QuadLightSamples(scene_.description().quad_lights[index],
+                          light_corners_[index].unit_normal, sp.point, sp.normal, light_sampling_);
+}
+
+void DirectLighting::AddUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
                                        const RandomStream& random, int begin, int end,
                                        bool assume_visible, LightSampleSums& sums,
                                        PixelCounts& counts) const {
@@ -134,12 +141,11 @@ void DirectLighting::AddUniformSamples(int index, const ShadingPoint& sp,
   // (one packet) and the sums in sample order, so the sums are the same bits as adding
   // SampleQuadLight's one by one.
   constexpr int kBlock = SampleBlock::kSize;
-  const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3& light_normal = light_corners_[index].unit_normal;
+  const QuadLight& light = samples.light();
   const bool specular = HasSpecularLobe(*sp.material);
   for (int k0 = begin; k0 < end; k0 += kBlock) {
     const int n = std::min(kBlock, end - k0);
-    const SampleBlock block(light, light_normal, sp, random, k0, n);
+    const SampleBlock block(samples, sp, random, k0, n);
     const float *tx = block.tx, *ty = block.ty, *tz = block.tz;
     const float *inverse_distance = block.inverse_distance, *weight = block.weight;
     bool visible[kBlock];
@@ -170,16 +176,21 @@ DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const Sh
     const RandomStream& random;
     PixelCounts& counts;
     LightSampleSums sums;
+    std::optional<QuadLightSamples> placed;  // made at the first sample: tests may need none
 
+    const QuadLightSamples& Samples() {
+      if (!placed) placed.emplace(lighting.SamplesOf(index, sp));
+      return *placed;
+    }
     void Draw(int begin, int end) {
-      lighting.AddUniformSamples(index, sp, random, begin, end, false, sums, counts);
+      lighting.AddUniformSamples(Samples(), sp, random, begin, end, false, sums, counts);
     }
     Rgb Estimate() const { return lighting.QuadLightRadiance(index, sp, sums); }
     // Diffuse-only: the visible fraction is exactly 1, as uniform sampling finds it when no
     // ray is blocked, so skip the samples. A specular lobe needs them (without rays).
     void AssumeLit(int n) {
       if (HasSpecularLobe(*sp.material))
-        lighting.AddUniformSamples(index, sp, random, 0, n, true, sums, counts);
+        lighting.AddUniformSamples(Samples(), sp, random, 0, n, true, sums, counts);
       else
         sums = {1, 1, Rgb(0.0f), 1};
     }
@@ -208,7 +219,7 @@ DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const Sh
       }
       return test;
     }
-  } domain{*this, index, sp, random, counts, {}};
+  } domain{*this, index, sp, random, counts, {}, {}};
   const PenumbraResult result = shadows_.method == Method::kFpm
                                     ? Fpm(domain, shadows_.rays)
                                     : Tpm(domain, shadows_.rays, shadows_.eps);
@@ -216,6 +227,7 @@ DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const Sh
   estimate.sums = domain.sums;
   estimate.umbra = result.region == PenumbraRegion::kUmbra;
   estimate.refined = result.refined();
+  estimate.by_solid_angle = domain.placed && domain.placed->by_solid_angle();
   return estimate;
 }
 
@@ -229,8 +241,9 @@ DirectLighting::LightEstimate DirectLighting::QuadrantMethod(int index, const Sh
     int index;
     const ShadingPoint& sp;
     PixelCounts& counts;
-    LightSampleSums Sample(uint64_t, Vec2 st) {
-      return lighting.SampleQuadLight(index, sp, st, false, counts);
+    QuadLightSamples samples;
+    LightSampleSums Sample(uint64_t, Vec2 u) {
+      return lighting.SampleTarget(index, sp, samples.At(u), false, counts);
     }
     Rgb Colour(const LightSampleSums& sums) const {
       return lighting.QuadLightRadiance(index, sp, sums);
@@ -242,12 +255,13 @@ DirectLighting::LightEstimate DirectLighting::QuadrantMethod(int index, const Sh
       sum += v[3];
       return sum * 0.25f;
     }
-  } domain{*this, index, sp, counts};
+  } domain{*this, index, sp, counts, SamplesOf(index, sp)};
   const SqmSettings sqm{shadows_.sqm_depth, shadows_.sqm_reuse, shadows_.eps};
   SqmResult result;
   LightEstimate estimate;
   estimate.sums = Sqm(domain, sqm, random, &result);
   estimate.refined = result.refined;
+  estimate.by_solid_angle = domain.samples.by_solid_angle();
   return estimate;
 }
 
@@ -260,13 +274,20 @@ LightSampleSums DirectLighting::SampleQuadLight(int index, const ShadingPoint& s
 LightSampleSums DirectLighting::SampleQuadLightPoint(int index, const ShadingPoint& sp,
                                                      const Vec3& target, bool assume_visible,
                                                      PixelCounts& counts) const {
-  const QuadLight& light = scene_.description().quad_lights[index];
-  const Vec3 to_light = target - sp.point;
   const SampleGeometry geometry =
-      LightSampleGeometry(to_light, sp.normal, light_corners_[index].unit_normal);
-  const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target, sp.time,
-                                                 counts, geometry.inverse_distance);
-  return SampleSums(sp, light, to_light, geometry, visible, HasSpecularLobe(*sp.material));
+      LightSampleGeometry(target - sp.point, sp.normal, light_corners_[index].unit_normal);
+  return SampleTarget(index, sp, {target, geometry.inverse_distance, geometry.weight},
+                      assume_visible, counts);
+}
+
+LightSampleSums DirectLighting::SampleTarget(int index, const ShadingPoint& sp,
+                                             const LightTarget& target, bool assume_visible,
+                                             PixelCounts& counts) const {
+  const QuadLight& light = scene_.description().quad_lights[index];
+  const bool visible = assume_visible || Visible(scene_.accelerator(), sp.origin, target.point,
+                                                 sp.time, counts, target.inverse_distance);
+  return SampleSums(sp, light, target.point - sp.point, {target.inverse_distance, target.weight},
+                    visible, HasSpecularLobe(*sp.material));
 }
 
 Rgb DirectLighting::QuadLightRadiance(int index, const ShadingPoint& sp,

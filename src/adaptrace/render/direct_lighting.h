@@ -11,13 +11,16 @@
 // so a point known to be fully lit gets the exact, noise-free diffuse contribution, and a
 // point in the umbra gets exactly zero. Both converge to the true integral as N grows.
 //
-// When every sample lands on the part of the light below the point's horizon (their
-// weights are all zero), one more ray goes to the centre of the part above it.
+// Where the samples go on the light: uniformly over its area, or (the default) over the
+// solid angle of its part above the point's horizon, with the weights of
+// quad_light_sampling.h in place of g. By area, when every sample lands on the part of the
+// light below the point's horizon (their weights are all zero), one more ray goes to the
+// centre of the part above it; by solid angle no sample lands there.
 //
 // Methods (the paper's names):
 //   hard     one ray to the centre ("perfect shadows"); where the centre is below the
 //            point's horizon, to the centre of the part of the light above it
-//   uniform  N rays to uniformly random points of the light
+//   uniform  N rays to uniformly random points of the light (or of its solid angle)
 //   FPM      rays to the 4 corners: all unblocked = fully lit (the N samples are taken
 //            without rays, so the result equals uniform's wherever uniform sees no
 //            occluder), all blocked = umbra (zero), otherwise the penumbra: the full N
@@ -28,6 +31,7 @@
 
 #include <adaptrace/accel/accelerator.h>
 #include <adaptrace/render/lights.h>
+#include <adaptrace/render/quad_light_sampling.h>
 #include <adaptrace/render/ray_counts.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/scene/render_settings.h>
@@ -69,7 +73,8 @@ struct LightSampleSums {
 // packets/packet_direct_light.cpp.
 class DirectLighting {
  public:
-  DirectLighting(const Scene& scene, const EffectSettings& shadows);
+  DirectLighting(const Scene& scene, const EffectSettings& shadows,
+                 LightSampling light_sampling = LightSampling::kArea);
 
   Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
   // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
@@ -80,10 +85,15 @@ class DirectLighting {
   void EstimatePacket(const ShadingPacket& sp, const bool* active, int count,
                       const RandomStream* paths, PixelCounts* const* counts, Rgb* direct) const;
 
-  // One shadow sample of quad light `light` at light parameters (s, t); traces a shadow ray
-  // unless `assume_visible`. Public for the tests and the adaptive methods.
+  // One shadow sample of quad light `light` at light parameters (s, t) (by area); traces a
+  // shadow ray unless `assume_visible`. Public for the tests and the adaptive methods.
   LightSampleSums SampleQuadLight(int light, const ShadingPoint& sp, Vec2 st, bool assume_visible,
                                   PixelCounts& counts) const;
+  // Where the samples of quad light `light` go, seen from sp, by the configured sampling.
+  QuadLightSamples SamplesOf(int light, const ShadingPoint& sp) const;
+  LightSampling light_sampling() const { return light_sampling_; }
+  // Per quad light (as SceneDescription::quad_lights), worked out once.
+  const std::vector<QuadLightCorners>& light_corners() const { return light_corners_; }
   // Radiance from the sums: the formulas above.
   Rgb QuadLightRadiance(int light, const ShadingPoint& sp, const LightSampleSums& sums) const;
 
@@ -91,8 +101,9 @@ class DirectLighting {
   // What a method found at a point for one light, before it becomes radiance.
   struct LightEstimate {
     LightSampleSums sums;
-    bool umbra = false;    // the corner test says no part of the light is visible
-    bool refined = false;  // the method's test asked for more rays
+    bool umbra = false;           // the corner test says no part of the light is visible
+    bool refined = false;         // the method's test asked for more rays
+    bool by_solid_angle = false;  // the samples were placed by solid angle (none below the horizon)
   };
 
   Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
@@ -101,15 +112,17 @@ class DirectLighting {
   Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& path,
                         PixelCounts& counts) const;
   // Samples [begin, end) of the uniform pattern added to `sums`.
-  void AddUniformSamples(int light, const ShadingPoint& sp, const RandomStream& random, int begin,
-                         int end, bool assume_visible, LightSampleSums& sums,
-                         PixelCounts& counts) const;
+  void AddUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
+                         const RandomStream& random, int begin, int end, bool assume_visible,
+                         LightSampleSums& sums, PixelCounts& counts) const;
   LightEstimate PenumbraMethod(int light, const ShadingPoint& sp, const RandomStream& random,
                                PixelCounts& counts) const;
   LightEstimate QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
                                PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
+  LightSampleSums SampleTarget(int light, const ShadingPoint& sp, const LightTarget& target,
+                               bool assume_visible, PixelCounts& counts) const;
   // Where the hard method's one ray aims: the light's centre, or, when the centre is below
   // the point's horizon (where a ray to it could not change the estimate), the centre of the
   // part of the light above it.
@@ -130,6 +143,7 @@ class DirectLighting {
 
   const Scene& scene_;
   EffectSettings shadows_;
+  LightSampling light_sampling_;
   std::vector<QuadLightCorners> light_corners_;  // per quad light, computed once
 };
 

@@ -1,6 +1,8 @@
 #include <adaptrace/adaptive/adaptive.h>
 #include <adaptrace/render/dielectric.h>
+#include <adaptrace/render/glossy_light_sampling.h>
 #include <adaptrace/render/integrator.h>
+#include <adaptrace/render/light_sample.h>
 #include <adaptrace/render/materials.h>
 #include <adaptrace/render/reflection_rays.h>
 #include <adaptrace/render/sample_streams.h>
@@ -12,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 namespace adaptrace {
 
@@ -25,7 +28,7 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
     : scene_(scene),
       settings_(settings),
-      direct_(scene, settings.shadows),
+      direct_(scene, settings.shadows, settings.light_sampling),
       draws_from_paths_(settings.shadows.method != Method::kBaseline ||
                         settings.glossy.method != Method::kBaseline),
       max_depth_(scene.description().max_depth) {
@@ -153,39 +156,86 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   const Material& m = *sp.material;
   const GlossyLobe lobe{MirrorDirection(sp), GlossyExponent(m.roughness),
                         random.Child(streams::kGlossy)};
-  // Glossy ray k goes along lobe sample k and continues on path stream kGlossyPath + k.
-  // Rays [begin, end) (at most kMaxSortedLobeSamples) into colours[0, end - begin).
-  const auto trace = [&](int begin, int end, Rgb* colours) {
-    TraceLobeSamples(lobe, sp, face_normal, ray.time, state, random, begin, end, counts, colours);
-  };
-
   const EffectTimer timer(EffectTimer::Bit(Effect::kGlossy));
   const EffectSettings& glossy = settings_.glossy;
-  // The lobe as adaptive glossy's domain (adaptive/adaptive_glossy.h): sample k is glossy
-  // ray k, the estimate their mean; drawn at most kMaxSortedLobeSamples at a time.
+  const uint32_t light_rays_before = counts.glossy_light_rays;
+  // With MIS the lights are sampled too (glossy_light_sampling.h); it needs a sample of each
+  // kind, so at least two.
+  std::optional<GlossyLights> lights;
+  if (settings_.glossy_mis && glossy.rays >= 2 && !direct_.light_corners().empty()) {
+    lights.emplace(scene_.description().quad_lights, direct_.light_corners(), sp, face_normal,
+                   lobe.mirror, lobe.exponent, direct_.light_sampling());
+    if (lights->empty()) lights.reset();
+  }
+  // Glossy ray j goes along lobe sample j and continues on path stream kGlossyPath + j.
+  // Rays [begin, end) (at most kMaxSortedLobeSamples) into colours[0, end - begin).
+  const auto trace = [&](int begin, int end, Rgb* colours) {
+    TraceLobeSamples(lobe, sp, face_normal, ray.time, state, random, begin, end, counts, colours,
+                     lights ? &*lights : nullptr);
+  };
+  // Light sample j: its shadow ray, and what it adds when nothing blocks it.
+  const RandomStream light_stream = random.Child(streams::kGlossyLight);
+  const auto light_sample = [&](int j) {
+    const GlossyLights::Sample s = lights->Draw(light_stream.Uniform2D(static_cast<uint64_t>(j)));
+    if (MaxComponent(s.value) <= 0) return Rgb(0.0f);
+    ++counts.rays.shadow;
+    ++counts.glossy_light_rays;
+    const Ray shadow =
+        ShadowRayTowards(sp.origin, s.target.point, ray.time, s.target.inverse_distance);
+    return scene_.accelerator().Occluded(shadow) ? Rgb(0.0f) : s.value;
+  };
+
+  // The lobe as adaptive glossy's domain (adaptive/adaptive_glossy.h). Lobe only: sample k
+  // is glossy ray k, the estimate their mean. With MIS: sample k is lobe sample k / 2 (even
+  // k) or light sample k / 2 (odd k), the estimate the mean of each kind, added.
   struct Lobe {
     const decltype(trace)& trace_rays;
-    Rgb sum{0.0f};
+    const decltype(light_sample)& light_ray;
+    bool mis;
+    Rgb sum{0.0f}, light_sum{0.0f};
     int drawn = 0;
+    static int Lobes(int k) { return (k + 1) / 2; }  // lobe samples among the first k
     void Draw(int begin, int end) {
+      if (mis) {
+        DrawLobe(Lobes(begin), Lobes(end));
+        for (int j = begin / 2; j < end / 2; ++j) light_sum += light_ray(j);
+      } else {
+        DrawLobe(begin, end);
+      }
+      drawn = end;
+    }
+    void DrawLobe(int begin, int end) {
       for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
         const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
         Rgb colours[kMaxSortedLobeSamples];
         trace_rays(k0, k1, colours);
         for (int k = k0; k < k1; ++k) sum += colours[k - k0];
       }
-      drawn = end;
     }
+    // The four test samples, each scaled so that their mean is the estimate.
     std::array<Rgb, 4> Probe() {
       std::array<Rgb, 4> test;
-      trace_rays(0, 4, test.data());
-      for (int k = 0; k < 4; ++k) sum += test[k];
+      if (!mis) {
+        trace_rays(0, 4, test.data());
+        for (int k = 0; k < 4; ++k) sum += test[k];
+      } else {
+        Rgb lobe[2];
+        trace_rays(0, 2, lobe);
+        const Rgb light[2] = {light_ray(0), light_ray(1)};
+        sum = lobe[0] + lobe[1], light_sum = light[0] + light[1];
+        test = {lobe[0] * 2.0f, light[0] * 2.0f, lobe[1] * 2.0f, light[1] * 2.0f};
+      }
       drawn = 4;
       return test;
     }
-    Rgb Sum() const { return sum; }
-    Rgb Estimate() const { return sum / static_cast<float>(drawn); }
-  } lobe_domain{trace};
+    Rgb Sum() const { return Estimate() * static_cast<float>(drawn); }
+    Rgb Estimate() const {
+      if (!mis) return sum / static_cast<float>(drawn);
+      const int lights = drawn / 2;
+      const Rgb lobe = sum / static_cast<float>(Lobes(drawn));
+      return lights > 0 ? lobe + light_sum / static_cast<float>(lights) : lobe;
+    }
+  } lobe_domain{trace, light_sample, lights.has_value()};
   Refinement refinement;
   if (glossy.method == Method::kAdaptive) {
     refinement = AdaptiveGlossy(lobe_domain, glossy.rays, glossy.eps);
@@ -193,9 +243,13 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     lobe_domain.Draw(0, glossy.rays);
     refinement.samples = glossy.rays;
   }
+  // The rays shot: the lobe's, and the light samples' that could add light.
+  const uint32_t rays =
+      static_cast<uint32_t>(lights ? Lobe::Lobes(refinement.samples) : refinement.samples);
   counts.effect(Effect::kGlossy)
-      .AddPoint(static_cast<uint32_t>(refinement.samples), refinement.refined);
-  return m.reflective * lobe_domain.sum / static_cast<float>(refinement.samples);
+      .AddPoint(rays + (counts.glossy_light_rays - light_rays_before), refinement.refined);
+  if (!lights) return m.reflective * lobe_domain.sum / static_cast<float>(refinement.samples);
+  return m.reflective * lobe_domain.Estimate();
 }
 
 Rgb Integrator::Dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,

@@ -20,6 +20,7 @@
 namespace adaptrace {
 
 struct ShadingPacket;  // packets/shading_packet.h
+class GlossyLights;    // render/glossy_light_sampling.h
 
 // Where on its path a ray is.
 struct PathState {
@@ -137,9 +138,12 @@ class Integrator {
   // see into colours[0, end - begin): ray k continues on path stream kGlossyPath + k. A
   // point's lobe samples leave one origin, so they are traced and shaded as packets, each of
   // samples that lie close together in the lobe (SortLobeSamples).
+  // With `lights` (MIS), the emission a ray finds on a light is weighted by
+  // lights->LobeWeight.
   void TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& sp, const Vec3& face_normal,
                         float time, const PathState& state, const RandomStream& random, int begin,
-                        int end, PixelCounts& counts, Rgb* colours) const;
+                        int end, PixelCounts& counts, Rgb* colours,
+                        const GlossyLights* lights = nullptr) const;
   // Glossy deeper on a path that already branched: the one continuation ray, traced as a
   // lane of TraceGlossyContinuations would be; kr times what it sees.
   Rgb TraceGlossyContinuation(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,

@@ -7,6 +7,7 @@
 #include <adaptrace/render/direct_lighting.h>
 #include <adaptrace/render/lights.h>
 #include <adaptrace/render/materials.h>
+#include <adaptrace/render/quad_light_sampling.h>
 #include <adaptrace/util/lane_math.h>
 #include <adaptrace/util/random.h>
 
@@ -22,6 +23,17 @@ namespace adaptrace {
 inline float ShadowRayEnd(float target_scale, float inverse_distance) {
   const float gap = kRayOffsetPerScale * target_scale * inverse_distance;
   return std::min(kShadowRayEnd, 1.0f - gap);
+}
+
+// The shadow ray from `origin` to `target`, given `inverse` = 1 / |target - point| (or close
+// to it).
+inline Ray ShadowRayTowards(const Vec3& origin, const Vec3& target, float time, float inverse) {
+  Ray shadow;
+  shadow.origin = origin;
+  shadow.direction = target - origin;
+  shadow.tmax = ShadowRayEnd(MaxAbsComponent(target), inverse);
+  shadow.time = time;
+  return shadow;
 }
 
 // Lane `j` of `rays`: the shadow ray from `origin` to (x, y, z), given `inverse` =
@@ -74,14 +86,35 @@ inline LightSampleSums SampleSums(const ShadingPoint& sp, const QuadLight& light
   return sums;
 }
 
-// Uniform samples [k0, k0 + n) of a quad light seen from a point, n <= kSize: where they land
-// and their weights, in plain float arrays (a loop the compiler vectorises). Lanes past n aim
-// at the centre.
+// Samples [k0, k0 + n) of a quad light seen from a point, n <= kSize: where they land and
+// their weights, in plain float arrays. By area a loop the compiler vectorises, whose lanes
+// past n aim at the centre; by solid angle lanes past n repeat the first.
 struct SampleBlock {
   static constexpr int kSize = RayPacket::kSize;
   alignas(32) float tx[kSize], ty[kSize], tz[kSize], inverse_distance[kSize], weight[kSize];
 
-  SampleBlock(const QuadLight& light, const Vec3& light_normal, const ShadingPoint& sp,
+  SampleBlock(const QuadLightSamples& samples, const ShadingPoint& sp, const RandomStream& random,
+              int k0, int n) {
+    if (!samples.by_solid_angle()) {
+      ByArea(samples.light(), samples.light_normal(), sp, random, k0, n);
+      return;
+    }
+    for (int j = 0; j < kSize; ++j) {
+      const int from = j < n ? j : 0;
+      if (from != j) {
+        tx[j] = tx[0], ty[j] = ty[0], tz[j] = tz[0];
+        inverse_distance[j] = inverse_distance[0], weight[j] = weight[0];
+        continue;
+      }
+      const LightTarget t = samples.At(random.Uniform2D(static_cast<uint64_t>(k0 + j)));
+      tx[j] = t.point.x, ty[j] = t.point.y, tz[j] = t.point.z;
+      inverse_distance[j] = t.inverse_distance, weight[j] = t.weight;
+    }
+  }
+  Vec3 target(int j) const { return {tx[j], ty[j], tz[j]}; }
+
+ private:
+  void ByArea(const QuadLight& light, const Vec3& light_normal, const ShadingPoint& sp,
               const RandomStream& random, int k0, int n) {
     alignas(32) float s[kSize], t[kSize];
     for (int j = 0; j < n; ++j) {
@@ -100,7 +133,6 @@ struct SampleBlock {
       weight[j] = w.weight;
     }
   }
-  Vec3 target(int j) const { return {tx[j], ty[j], tz[j]}; }
 };
 
 // QuadLightRadiance once the unoccluded irradiance is known (and some sample was visible).

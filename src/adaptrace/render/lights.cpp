@@ -70,12 +70,17 @@ bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n) {
   return QuadLightReaches(QuadLightCorners(light), p, n);
 }
 
-Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n) {
+int QuadLightAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n,
+                          std::array<Vec3, 5>& polygon) {
   const std::array<Vec3, 4> corners = {light.corner - p, light.corner + light.edge_u - p,
                                        light.corner + light.edge_u + light.edge_v - p,
                                        light.corner + light.edge_v - p};
+  return ClipToHemisphere(corners, n, polygon);
+}
+
+Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n) {
   std::array<Vec3, 5> clipped;
-  const int count = ClipToHemisphere(corners, n, clipped);
+  const int count = QuadLightAboveHorizon(light, p, n, clipped);
   if (count == 0) return light.Centre();
   Vec3 sum(0.0f);
   for (int i = 0; i < count; ++i) sum += clipped[i];

@@ -56,6 +56,12 @@ inline auto QuadLightReachesAt(const QuadLightCorners& light, F px, F py, F pz, 
 bool QuadLightReaches(const QuadLightCorners& light, const Vec3& p, const Vec3& n);
 bool QuadLightReaches(const QuadLight& light, const Vec3& p, const Vec3& n);
 
+// The part of the light above p's horizon (n . (x - p) >= 0), as a polygon of up to 5
+// vertices given relative to p, in the light's winding order. Returns the vertex count (0:
+// all of it below).
+int QuadLightAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n,
+                          std::array<Vec3, 5>& polygon);
+
 // The centre (vertex average) of the part of the light above p's horizon: where a single
 // shadow ray should aim when the light's own centre is below it.
 Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n);

@@ -60,6 +60,9 @@ struct BasicSampleCounts {
   BasicRayCounts<T> rays;
   std::array<BasicEffectCounts<T>, kEffectCount> effects;
   T nonfinite = 0;  // radiance values that came out NaN or infinite (replaced by black)
+  // Of the glossy effect's rays, those aimed at lights (--glossy-mis): shadow rays by kind;
+  // the rest followed the lobe (reflection rays).
+  T glossy_light_rays = 0;
 
   BasicEffectCounts<T>& effect(Effect e) { return effects[static_cast<int>(e)]; }
   const BasicEffectCounts<T>& effect(Effect e) const { return effects[static_cast<int>(e)]; }
@@ -68,6 +71,7 @@ struct BasicSampleCounts {
     rays += o.rays;
     for (int i = 0; i < kEffectCount; ++i) effects[i] += o.effects[i];
     nonfinite += o.nonfinite;
+    glossy_light_rays += o.glossy_light_rays;
     return *this;
   }
 };
@@ -95,6 +99,7 @@ class PixelCountsSum {
       effect_maxima_[e] = MaxUnsigned(effect_maxima_[e], effect);
     }
     nonfinite_ += pixel.nonfinite;
+    glossy_light_rays_ += pixel.glossy_light_rays;
 #else
     sum_ += pixel;
 #endif
@@ -111,6 +116,7 @@ class PixelCountsSum {
       sum.effects[e] = {sums[0], sums[1], sums[2], maxima[3]};
     }
     sum.nonfinite = nonfinite_;
+    sum.glossy_light_rays = glossy_light_rays_;
     return sum;
 #else
     return sum_;
@@ -137,6 +143,7 @@ class PixelCountsSum {
   __m128i effect_sums_[kEffectCount] = {};
   __m128i effect_maxima_[kEffectCount] = {};
   uint32_t nonfinite_ = 0;
+  uint32_t glossy_light_rays_ = 0;
 #else
   PixelCounts sum_;
 #endif

@@ -9,6 +9,7 @@
 //               └─ kPath + j  the path of camera sample j, then per bounce:
 //                    ├─ kShadow + light   2D per shadow sample k (soft shadows)
 //                    ├─ kGlossy           2D per glossy sample k
+//                    ├─ kGlossyLight      2D per light sample k of a glossy point (MIS)
 //                    ├─ kGlossyPath + k   the path that glossy ray k continues
 //                    └─ kBounce           the path continuing a mirror/refraction bounce
 
@@ -23,6 +24,7 @@ inline constexpr uint64_t kBounce = 4;
 inline constexpr uint64_t kGlossy = 5;
 inline constexpr uint64_t kReflectionBranch = 6;
 inline constexpr uint64_t kRefractionBranch = 7;
+inline constexpr uint64_t kGlossyLight = 8;
 inline constexpr uint64_t kPath = uint64_t{1} << 32;
 inline constexpr uint64_t kShadow = uint64_t{2} << 32;
 inline constexpr uint64_t kGlossyPath = uint64_t{3} << 32;

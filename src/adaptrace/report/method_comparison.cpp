@@ -29,6 +29,10 @@ std::string SettingsKey(const RenderSettings& settings) {
   // Independent adds nothing, so references cached before the sampler choice stay valid.
   if (settings.sampler != SampleSequence::kIndependent)
     key += fmt::format("sampler:{};", SamplerName(settings.sampler));
+  // Likewise area, the light sampling before there was a choice.
+  if (settings.light_sampling != LightSampling::kArea)
+    key += fmt::format("light_sampling:{};", LightSamplingName(settings.light_sampling));
+  if (settings.glossy_mis) key += "glossy_mis:on;";
   return key;
 }
 

@@ -50,10 +50,17 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
                        {"tile_size", options.tile_size},
                        {"width", scene.image.width},
                        {"height", scene.image.height},
-                       {"seed", options.seed}};
+                       {"seed", options.seed},
+                       {"sampler", SamplerName(options.settings.sampler)},
+                       {"light_sampling", LightSamplingName(options.settings.light_sampling)},
+                       {"glossy_mis", options.settings.glossy_mis}};
   for (Effect e : kAllEffects)
     stats["effects"][std::string(EffectName(e))] =
         EffectJson(e, options.settings[e], result.counts.effect(e), result);
+  // A glossy point's rays: along its lobe, or at the lights (MIS).
+  const uint64_t glossy_rays = result.counts.effect(Effect::kGlossy).rays;
+  stats["effects"]["glossy"]["light_rays"] = result.counts.glossy_light_rays;
+  stats["effects"]["glossy"]["lobe_rays"] = glossy_rays - result.counts.glossy_light_rays;
   return stats;
 }
 

@@ -115,6 +115,16 @@ std::optional<SampleSequence> ParseSampler(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view LightSamplingName(LightSampling sampling) {
+  return sampling == LightSampling::kSolidAngle ? "solid-angle" : "area";
+}
+
+std::optional<LightSampling> ParseLightSampling(std::string_view name) {
+  if (name == "area") return LightSampling::kArea;
+  if (name == "solid-angle") return LightSampling::kSolidAngle;
+  return std::nullopt;
+}
+
 bool IsAdaptive(Method method) {
   switch (method) {
     case Method::kSqm:

@@ -46,6 +46,10 @@ struct EffectSettings {
   bool operator==(const EffectSettings&) const = default;
 };
 
+// How quad lights are sampled (render/quad_light_sampling.h): uniformly over their area, or
+// over the solid angle of their part above the shading point's horizon.
+enum class LightSampling : uint8_t { kArea, kSolidAngle };
+
 struct RenderSettings {
   EffectSettings aa{Method::kBaseline, 256, 0.05f};
   EffectSettings shadows{Method::kBaseline, 256, 0.01f};
@@ -54,6 +58,11 @@ struct RenderSettings {
   EffectSettings dof{Method::kBaseline, 256, 0.05f};
   // Where every domain's samples come from (pixel position, lens, time, light, lobe).
   SampleSequence sampler = SampleSequence::kSobol;
+  // Where the shadow rays of every method that samples a quad light aim.
+  LightSampling light_sampling = LightSampling::kSolidAngle;
+  // Whether glossy points sample the lights too, combined with the lobe by MIS
+  // (render/glossy_light_sampling.h); off: the lobe alone, as the paper does.
+  bool glossy_mis = true;
   bool operator==(const RenderSettings&) const = default;
 
   EffectSettings& operator[](Effect e);
@@ -79,6 +88,10 @@ bool IsAdaptive(Method method);
 // "independent", "sobol": the names of --sampler and the scene files' "sampler".
 std::string_view SamplerName(SampleSequence sampler);
 std::optional<SampleSequence> ParseSampler(std::string_view name);
+
+// "area", "solid-angle": the names of --light-sampling and the scene files' "light_sampling".
+std::string_view LightSamplingName(LightSampling sampling);
+std::optional<LightSampling> ParseLightSampling(std::string_view name);
 
 // Every effect's settings, plus the rules between effects: one adaptive method at most in
 // the pixel domain (an adaptive antialiasing method and adaptive motion blur would both

@@ -110,6 +110,8 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   std::vector<std::string_view> effects;
   for (Effect effect : kAllEffects) effects.push_back(EffectName(effect));
   effects.push_back("sampler");
+  effects.push_back("light_sampling");
+  effects.push_back("glossy_mis");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
   if (const LocatedValue* sampler = object.Optional("sampler")) {
@@ -121,6 +123,18 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
     }
     render.sampler = *parsed;
   }
+  if (const LocatedValue* sampling = object.Optional("light_sampling")) {
+    const std::string& name = ExpectString(*sampling, "render \"light_sampling\"");
+    const std::optional<LightSampling> parsed = ParseLightSampling(name);
+    if (!parsed) {
+      sampling->Fail(
+          fmt::format("unknown light sampling {}; light samplings are \"area\", \"solid-angle\"",
+                      Quoted(name)));
+    }
+    render.light_sampling = *parsed;
+  }
+  if (const LocatedValue* mis = object.Optional("glossy_mis"))
+    render.glossy_mis = ExpectBoolean(*mis, "render \"glossy_mis\"");
   for (Effect effect : kAllEffects) {
     if (const LocatedValue* settings = object.Optional(EffectName(effect))) {
       ReadEffect(*settings, effect, render[effect]);

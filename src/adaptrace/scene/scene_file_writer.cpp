@@ -120,6 +120,8 @@ std::string SceneToJson(const SceneDescription& scene) {
 
   OrderedJson render = OrderedJson::object();
   render["sampler"] = std::string(SamplerName(scene.render.sampler));
+  render["light_sampling"] = std::string(LightSamplingName(scene.render.light_sampling));
+  render["glossy_mis"] = scene.render.glossy_mis;
   for (Effect effect : kAllEffects) {
     const EffectSettings& settings = scene.render[effect];
     const std::string_view method = MethodName(effect, settings.method);
