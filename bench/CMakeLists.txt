@@ -19,5 +19,10 @@ target_link_libraries(adaptrace_quality_bench PRIVATE adaptrace_core CLI11::CLI1
 add_executable(adaptrace_effects_bench effects_bench.cpp)
 target_link_libraries(adaptrace_effects_bench PRIVATE adaptrace_ray_recorder CLI11::CLI11)
 
-set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench PROPERTIES
+# Error against rays for each sampler, light sampling and glossy MIS (issue 19).
+add_executable(adaptrace_convergence_bench convergence_bench.cpp)
+target_link_libraries(adaptrace_convergence_bench PRIVATE adaptrace_core CLI11::CLI11)
+
+set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench
+                      adaptrace_convergence_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
