@@ -83,10 +83,12 @@ constexpr EffectFlagNames kFlagNames[kEffectCount] = {{"--aa", "--aa"},
 void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   render
       ->add_option("--sampler", args.sampler,
-                   "Where every domain's samples come from: independent (a hash per sample) or "
-                   "sobol (Owen-scrambled Sobol: stratified in power-of-two prefixes); "
-                   "overrides the scene's render.sampler")
-      ->check(CLI::IsMember({"independent", "sobol"}));
+                   "Where every domain's samples come from: independent (a hash per sample), "
+                   "stratified (jittered strata, progressive: a jittered 2^j x 2^j grid in "
+                   "each prefix of 4^j) or sobol (Owen-scrambled Sobol: every elementary "
+                   "interval stratified in power-of-two prefixes); overrides the scene's "
+                   "render.sampler")
+      ->check(CLI::IsMember({"independent", "stratified", "sobol"}));
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];

@@ -19,5 +19,10 @@ target_link_libraries(adaptrace_quality_bench PRIVATE adaptrace_core CLI11::CLI1
 add_executable(adaptrace_effects_bench effects_bench.cpp)
 target_link_libraries(adaptrace_effects_bench PRIVATE adaptrace_ray_recorder CLI11::CLI11)
 
-set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench PROPERTIES
+# Cost per sample of each sampler (independent, stratified, sobol).
+add_executable(adaptrace_sampler_bench sampler_bench.cpp)
+target_link_libraries(adaptrace_sampler_bench PRIVATE adaptrace_core benchmark::benchmark)
+
+set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench
+  adaptrace_sampler_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -983,7 +983,7 @@ TEST(SceneFile, ReadsAndWritesTheSampler) {
   } catch (const InputError& error) {
     EXPECT_STREQ(error.what(),
                  "bad.json:1:24: error: unknown sampler \"halton\"; samplers are "
-                 "\"independent\", \"sobol\"");
+                 "\"independent\", \"stratified\", \"sobol\"");
   }
 }
 

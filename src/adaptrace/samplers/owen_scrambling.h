@@ -23,10 +23,11 @@ constexpr uint32_t ReverseBits(uint32_t v) {
 // With the bits reversed, "depends only on the bits above" becomes "depends only on the bits
 // below", and adding, multiplying by an odd number, and xoring with a multiple by an even
 // number all keep that: bit i of the result is bit i of the input xor a function of bits < i.
-// The seed enters at three places so that every level's flips depend on it.
-constexpr uint32_t OwenScramble(uint32_t bits, uint64_t seed) {
+// The seed enters at three places so that every level's flips depend on it. This is the
+// scramble on reversed bits: input and output have their most significant fraction bit at
+// bit 0.
+constexpr uint32_t OwenScrambleReversed(uint32_t r, uint64_t seed) {
   const uint32_t s0 = static_cast<uint32_t>(seed), s1 = static_cast<uint32_t>(seed >> 32);
-  uint32_t r = ReverseBits(bits);
   r += s0;
   r ^= r * 0x6a09e666u;
   r *= s1 | 1u;
@@ -35,7 +36,12 @@ constexpr uint32_t OwenScramble(uint32_t bits, uint64_t seed) {
   r ^= r * 0xa54ff53au;
   r *= 0x3c6ef373u;
   r ^= r * 0x510e527eu;
-  return ReverseBits(r);
+  return r;
+}
+
+// The same on a fraction's bits in their usual order (bits * 2^-32).
+constexpr uint32_t OwenScramble(uint32_t bits, uint64_t seed) {
+  return ReverseBits(OwenScrambleReversed(ReverseBits(bits), seed));
 }
 
 // The top 24 bits as a float in [0, 1): exactly representable.

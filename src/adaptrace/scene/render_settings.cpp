@@ -106,12 +106,20 @@ std::optional<Method> ParseMethod(Effect effect, std::string_view name) {
 }
 
 std::string_view SamplerName(SampleSequence sampler) {
-  return sampler == SampleSequence::kSobol ? "sobol" : "independent";
+  switch (sampler) {
+    case SampleSequence::kSobol:
+      return "sobol";
+    case SampleSequence::kStratified:
+      return "stratified";
+    default:
+      return "independent";
+  }
 }
 
 std::optional<SampleSequence> ParseSampler(std::string_view name) {
   if (name == "independent") return SampleSequence::kIndependent;
   if (name == "sobol") return SampleSequence::kSobol;
+  if (name == "stratified") return SampleSequence::kStratified;
   return std::nullopt;
 }
 

@@ -117,7 +117,8 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
     const std::optional<SampleSequence> parsed = ParseSampler(name);
     if (!parsed) {
       sampler->Fail(
-          fmt::format("unknown sampler {}; samplers are \"independent\", \"sobol\"", Quoted(name)));
+          fmt::format("unknown sampler {}; samplers are \"independent\", \"stratified\", \"sobol\"",
+                      Quoted(name)));
     }
     render.sampler = *parsed;
   }

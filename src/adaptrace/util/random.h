@@ -18,8 +18,13 @@ constexpr uint64_t MixBits(uint64_t v) {
   return v;
 }
 
+// HashCombine(seed, value) given MixBits(value): for values whose mix is tabulated.
+constexpr uint64_t HashCombineMixed(uint64_t seed, uint64_t mixed_value) {
+  return MixBits(seed ^ (mixed_value + 0x9e3779b97f4a7c15ULL + (seed << 6) + (seed >> 2)));
+}
+
 constexpr uint64_t HashCombine(uint64_t seed, uint64_t value) {
-  return MixBits(seed ^ (MixBits(value) + 0x9e3779b97f4a7c15ULL + (seed << 6) + (seed >> 2)));
+  return HashCombineMixed(seed, MixBits(value));
 }
 
 struct Vec2 {
@@ -28,15 +33,23 @@ struct Vec2 {
 
 // Where a stream's samples come from (RenderSettings::sampler):
 //   kIndependent  each sample a hash of (stream, index, dimension): independent numbers
+//   kStratified   jittered stratification by index: sample k of a 2D domain lies in a cell of
+//                 a randomly permuted quad tree, so every prefix of 4^j samples is a jittered
+//                 2^j x 2^j grid (2 4^j: two per cell, one in each half); 1D domains the same
+//                 in base 2; each domain (stream and dimension) permuted independently
 //   kSobol        sample k of the stream is point k of an Owen-scrambled Sobol sequence that
 //                 the stream's key scrambles: every power-of-two prefix is stratified, and
 //                 different streams (points, domains) are independently scrambled
-enum class SampleSequence : uint8_t { kIndependent, kSobol };
+enum class SampleSequence : uint8_t { kIndependent, kSobol, kStratified };
 
 // The Owen-scrambled Sobol sequence behind SampleSequence::kSobol (samplers/sobol_stream.cpp):
 // sample `index` of Sobol dimension `dimension` (and the next one), scrambled by `key`.
 float SobolSample1D(uint64_t key, uint64_t index, uint32_t dimension);
 Vec2 SobolSample2D(uint64_t key, uint64_t index, uint32_t dimension);
+// The same for SampleSequence::kStratified (samplers/stratified_stream.cpp): sample `index` of
+// the 1D or 2D domain `dimension`, permuted by `key`.
+float StratifiedSample1D(uint64_t key, uint64_t index, uint32_t dimension);
+Vec2 StratifiedSample2D(uint64_t key, uint64_t index, uint32_t dimension);
 
 // One domain's stream of uniform samples in [0, 1), addressed by sample index and dimension:
 // the light samples of one shading point, the lobe samples of one glossy point, the film
@@ -54,7 +67,8 @@ class RandomStream {
   }
   // The same stream drawing from Sobol dimensions `first`, first + 1, ...: the domains of one
   // point that are sampled together (a pixel's film position, lens and time) take distinct
-  // dimensions of one sequence, so they are stratified jointly. No effect on independent
+  // dimensions of one sequence, so they are stratified jointly. Stratified streams take
+  // independently permuted sequences for distinct dimensions. No effect on independent
   // streams.
   constexpr RandomStream WithDimensions(uint32_t first) const {
     RandomStream stream = *this;
@@ -65,6 +79,8 @@ class RandomStream {
   float Uniform(uint64_t sample_index, uint32_t dimension = 0) const {
     if (sequence_ == SampleSequence::kSobol)
       return SobolSample1D(key_, sample_index, first_dimension_ + dimension);
+    if (sequence_ == SampleSequence::kStratified)
+      return StratifiedSample1D(key_, sample_index, first_dimension_ + dimension);
     return ToUnit(HashCombine(HashCombine(key_, sample_index), dimension));
   }
   // Two numbers for one sample. Independent: from a single 64-bit hash, its top two 24-bit
@@ -73,6 +89,8 @@ class RandomStream {
   Vec2 Uniform2D(uint64_t sample_index, uint32_t first_dimension = 0) const {
     if (sequence_ == SampleSequence::kSobol)
       return SobolSample2D(key_, sample_index, first_dimension_ + first_dimension);
+    if (sequence_ == SampleSequence::kStratified)
+      return StratifiedSample2D(key_, sample_index, first_dimension_ + first_dimension);
     uint64_t bits = HashCombine(key_, sample_index);
     if (first_dimension != 0) bits = HashCombine(bits, first_dimension);
     return {ToUnit(bits), ToUnit(bits << 24)};
@@ -94,7 +112,7 @@ class RandomStream {
 
   uint64_t key_ = 0;
   SampleSequence sequence_ = SampleSequence::kIndependent;
-  uint32_t first_dimension_ = 0;  // Sobol only
+  uint32_t first_dimension_ = 0;  // Sobol and stratified only
 };
 
 // The stream of one pixel for one render seed.
