@@ -87,16 +87,18 @@ constexpr EffectFlagNames kFlagNames[kEffectCount] = {{"--aa", "--aa"},
 void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   render
       ->add_option("--sampler", args.sampler,
-                   "Where every domain's samples come from: independent (a hash per sample) or "
-                   "sobol (Owen-scrambled Sobol: stratified in power-of-two prefixes); "
-                   "overrides the scene's render.sampler")
-      ->check(CLI::IsMember({"independent", "sobol"}));
+                   "Where every domain's samples come from: independent (a hash per sample), "
+                   "stratified (jittered strata, progressive: a jittered 2^j x 2^j grid in "
+                   "each prefix of 4^j) or sobol (Owen-scrambled Sobol: every elementary "
+                   "interval stratified in power-of-two prefixes); overrides the scene's "
+                   "render.sampler")
+      ->check(CLI::IsMember({"independent", "stratified", "sobol"}));
   render
       ->add_option("--light-sampling", args.light_sampling,
                    "Where shadow rays aim on a quad light: area (uniform over its area) or "
                    "solid-angle (uniform over the solid angle of its part above the point's "
-                   "horizon: exactly N rays, less noise); overrides the scene's "
-                   "render.light_sampling")
+                   "horizon: exactly N rays, less noise near it and in highlights); overrides the "
+                   "scene's render.light_sampling")
       ->check(CLI::IsMember({"area", "solid-angle"}));
   render
       ->add_option("--glossy-mis", args.glossy_mis,
