@@ -173,16 +173,32 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     TraceLobeSamples(lobe, sp, face_normal, ray.time, state, random, begin, end, counts, colours,
                      lights ? &*lights : nullptr);
   };
-  // Light sample j: its shadow ray, and what it adds when nothing blocks it.
+  // Light samples [begin, end): what each adds into values[0, end - begin), their shadow
+  // rays traced in packets (a sample that can add nothing shoots none).
   const RandomStream light_stream = random.Child(streams::kGlossyLight);
-  const auto light_sample = [&](int j) {
-    const GlossyLights::Sample s = lights->Draw(light_stream.Uniform2D(static_cast<uint64_t>(j)));
-    if (MaxComponent(s.value) <= 0) return Rgb(0.0f);
-    ++counts.rays.shadow;
-    ++counts.glossy_light_rays;
-    const Ray shadow =
-        ShadowRayTowards(sp.origin, s.target.point, ray.time, s.target.inverse_distance);
-    return scene_.accelerator().Occluded(shadow) ? Rgb(0.0f) : s.value;
+  const auto light_samples = [&](int begin, int end, Rgb* values) {
+    constexpr int kLanes = RayPacket::kSize;
+    for (int j0 = begin; j0 < end; j0 += kLanes) {
+      const int n = std::min(kLanes, end - j0);
+      RayPacket rays;
+      bool active[kLanes] = {};
+      Rgb value[kLanes];
+      GlossyLights::Sample s;
+      for (int i = 0; i < kLanes; ++i) {  // lanes past n repeat the last sample, inactive
+        if (i < n) s = lights->Draw(light_stream.Uniform2D(static_cast<uint64_t>(j0 + i)));
+        const Vec3& t = s.target.point;
+        ShadowRayTo(rays, i, sp.origin, ray.time, t.x, t.y, t.z, s.target.inverse_distance);
+        value[i] = s.value;
+        active[i] = i < n && MaxComponent(s.value) > 0;
+      }
+      bool occluded[kLanes];
+      scene_.accelerator().OccludedPacket(rays, active, occluded);
+      for (int i = 0; i < n; ++i) {
+        counts.rays.shadow += active[i];
+        counts.glossy_light_rays += active[i];
+        values[j0 - begin + i] = active[i] && !occluded[i] ? value[i] : Rgb(0.0f);
+      }
+    }
   };
 
   // The lobe as adaptive glossy's domain (adaptive/adaptive_glossy.h). Lobe only: sample k
@@ -190,7 +206,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   // k) or light sample k / 2 (odd k), the estimate the mean of each kind, added.
   struct Lobe {
     const decltype(trace)& trace_rays;
-    const decltype(light_sample)& light_ray;
+    const decltype(light_samples)& light_rays;
     bool mis;
     Rgb sum{0.0f}, light_sum{0.0f};
     int drawn = 0;
@@ -198,7 +214,12 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     void Draw(int begin, int end) {
       if (mis) {
         DrawLobe(Lobes(begin), Lobes(end));
-        for (int j = begin / 2; j < end / 2; ++j) light_sum += light_ray(j);
+        for (int j0 = begin / 2; j0 < end / 2; j0 += kMaxSortedLobeSamples) {
+          const int j1 = std::min(end / 2, j0 + kMaxSortedLobeSamples);
+          Rgb values[kMaxSortedLobeSamples];
+          light_rays(j0, j1, values);
+          for (int j = j0; j < j1; ++j) light_sum += values[j - j0];
+        }
       } else {
         DrawLobe(begin, end);
       }
@@ -221,7 +242,8 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       } else {
         Rgb lobe[2];
         trace_rays(0, 2, lobe);
-        const Rgb light[2] = {light_ray(0), light_ray(1)};
+        Rgb light[2];
+        light_rays(0, 2, light);
         sum = lobe[0] + lobe[1], light_sum = light[0] + light[1];
         test = {lobe[0] * 2.0f, light[0] * 2.0f, lobe[1] * 2.0f, light[1] * 2.0f};
       }
@@ -235,7 +257,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       const Rgb lobe = sum / static_cast<float>(Lobes(drawn));
       return lights > 0 ? lobe + light_sum / static_cast<float>(lights) : lobe;
     }
-  } lobe_domain{trace, light_sample, lights.has_value()};
+  } lobe_domain{trace, light_samples, lights.has_value()};
   Refinement refinement;
   if (glossy.method == Method::kAdaptive) {
     refinement = AdaptiveGlossy(lobe_domain, glossy.rays, glossy.eps);

@@ -27,9 +27,9 @@ namespace adaptrace {
 
 // One sample's point on the light, seen from the shading point.
 struct LightTarget {
-  Vec3 point;
-  float inverse_distance;  // 1 / |point - shading point|
-  float weight;            // the sampling's weight (above)
+  Vec3 point{0.0f};
+  float inverse_distance = 0;  // 1 / |point - shading point|
+  float weight = 0;            // the sampling's weight (above)
 };
 
 class QuadLightSamples {
