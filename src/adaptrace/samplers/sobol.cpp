@@ -1,3 +1,4 @@
+#include <adaptrace/samplers/owen_scrambling.h>
 #include <adaptrace/samplers/sobol.h>
 
 #include <boost/random/sobol.hpp>
@@ -34,10 +35,26 @@ Columns DimensionColumns(int dimension) {
   return columns;
 }
 
+// nibbles[d][n][v]: the reversed columns of index bits 4n .. 4n + 3 that v selects, xored.
+using Nibbles = std::array<std::array<uint32_t, 16>, 8>;
+
+Nibbles DimensionNibbles(const Columns& columns) {
+  Nibbles nibbles{};
+  for (int n = 0; n < 8; ++n)
+    for (uint32_t v = 0; v < 16; ++v)
+      for (int b = 0; b < 4; ++b)
+        if ((v >> b) & 1u) nibbles[n][v] ^= ReverseBits(columns[4 * n + b]);
+  return nibbles;
+}
+
 struct SobolTable {
   std::array<Columns, kSobolDimensions> dimensions;
+  std::array<Nibbles, kSobolDimensions> nibbles;
   SobolTable() {
-    for (int d = 0; d < kSobolDimensions; ++d) dimensions[d] = DimensionColumns(d);
+    for (int d = 0; d < kSobolDimensions; ++d) {
+      dimensions[d] = DimensionColumns(d);
+      nibbles[d] = DimensionNibbles(dimensions[d]);
+    }
   }
 };
 
@@ -56,6 +73,13 @@ uint32_t SobolBits(uint32_t index, int dimension) {
   uint32_t bits = 0;
   for (int k = 0; index != 0; ++k, index >>= 1)
     if (index & 1u) bits ^= columns[k];
+  return bits;
+}
+
+uint32_t SobolBitsReversed(uint32_t index, int dimension) {
+  const Nibbles& nibbles = Table().nibbles[dimension];
+  uint32_t bits = 0;
+  for (int n = 0; index != 0; ++n, index >>= 4) bits ^= nibbles[n][index & 15u];
   return bits;
 }
 

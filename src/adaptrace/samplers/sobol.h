@@ -16,6 +16,11 @@ inline constexpr int kSobolDimensions = 16;
 // fraction: the value is bits * 2^-32.
 uint32_t SobolBits(uint32_t index, int dimension);
 
+// The same bits reversed (bit 0 the most significant fraction bit), from tables of 4 index
+// bits at a time: the form the scrambling takes (owen_scrambling.h), at a few table reads per
+// sample instead of a loop over the index bits.
+uint32_t SobolBitsReversed(uint32_t index, int dimension);
+
 // The generator matrix of one dimension: column k is what index bit k contributes.
 const std::array<uint32_t, 32>& SobolColumns(int dimension);
 

@@ -9,16 +9,20 @@
 #include <adaptrace/samplers/sobol.h>
 #include <adaptrace/util/random.h>
 
+#include <array>
+
 namespace adaptrace {
 
 class SobolStream {
  public:
   explicit SobolStream(uint64_t key) : key_(key) {}
 
-  // Sample `index` of Sobol dimension `dimension` (< kSobolDimensions).
+  // Sample `index` of Sobol dimension `dimension` (< kSobolDimensions): the bits of
+  // OwenScramble(SobolBits(index, dimension), HashCombine(key, dimension)), computed on the
+  // reversed bits throughout (one bit reversal instead of three).
   float Get1D(uint32_t index, uint32_t dimension = 0) const {
-    return BitsToUnit(
-        OwenScramble(SobolBits(index, static_cast<int>(dimension)), DimensionSeed(dimension)));
+    return BitsToUnit(ReverseBits(OwenScrambleReversed(
+        SobolBitsReversed(index, static_cast<int>(dimension)), DimensionSeed(dimension))));
   }
   // Sample `index` of dimensions `first` and `first` + 1; 0 and 1 are a (0, 2)-sequence.
   Vec2 Get2D(uint32_t index, uint32_t first = 0) const {
@@ -26,7 +30,15 @@ class SobolStream {
   }
 
  private:
-  uint64_t DimensionSeed(uint32_t dimension) const { return HashCombine(key_, dimension); }
+  // HashCombine(key, dimension), with MixBits(dimension) from a table.
+  uint64_t DimensionSeed(uint32_t dimension) const {
+    return HashCombineMixed(key_, kMixedDimensions[dimension]);
+  }
+  static constexpr std::array<uint64_t, kSobolDimensions> kMixedDimensions = [] {
+    std::array<uint64_t, kSobolDimensions> mixed{};
+    for (int d = 0; d < kSobolDimensions; ++d) mixed[d] = MixBits(static_cast<uint64_t>(d));
+    return mixed;
+  }();
   uint64_t key_;
 };
 
