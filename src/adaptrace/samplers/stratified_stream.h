@@ -24,6 +24,7 @@
 #include <adaptrace/samplers/owen_scrambling.h>
 #include <adaptrace/util/random.h>
 
+#include <array>
 #include <cstdint>
 
 namespace adaptrace {
@@ -63,10 +64,19 @@ class StratifiedStream {
   }
 
  private:
-  // Each domain (its arity and dimension) scrambled by its own seed.
+  // Each domain (its arity and dimension) scrambled by its own seed:
+  // HashCombine(key, arity << 32 | dimension), the mix of the tag from a table when small.
   uint64_t Seed(uint64_t arity, uint32_t dimension) const {
+    if (dimension < kTabulated) return HashCombineMixed(key_, kMixedTags[arity - 1][dimension]);
     return HashCombine(key_, (arity << 32) | dimension);
   }
+  static constexpr uint32_t kTabulated = 16;
+  static constexpr std::array<std::array<uint64_t, kTabulated>, 2> kMixedTags = [] {
+    std::array<std::array<uint64_t, kTabulated>, 2> mixed{};
+    for (uint64_t arity = 1; arity <= 2; ++arity)
+      for (uint32_t d = 0; d < kTabulated; ++d) mixed[arity - 1][d] = MixBits((arity << 32) | d);
+    return mixed;
+  }();
   uint64_t key_;
 };
 
