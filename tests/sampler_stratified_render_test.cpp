@@ -7,6 +7,7 @@
 #include <adaptrace/report/metrics.h>
 #include <adaptrace/scene/builtin_scenes.h>
 #include <adaptrace/scene/render_settings.h>
+#include <adaptrace/scene/scene_file.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,16 @@ RenderResult RenderSmall(const std::string& name, const RenderSettings& settings
   options.tile_size = tile;
   options.seed = seed;
   return Render(Scene(d), options);
+}
+
+TEST(StratifiedSampler, NameAndSceneKeyRoundTrip) {
+  EXPECT_EQ(SamplerName(SampleSequence::kStratified), "stratified");
+  EXPECT_EQ(ParseSampler("stratified"), SampleSequence::kStratified);
+  const SceneDescription read =
+      ParseSceneText(R"({"render": {"sampler": "stratified"}})", "sampler.json", ".");
+  EXPECT_EQ(read.render.sampler, SampleSequence::kStratified);
+  EXPECT_EQ(ParseSceneText(SceneToJson(read), "written.json", ".").render.sampler,
+            SampleSequence::kStratified);
 }
 
 TEST(StratifiedSampler, ImagesDoNotDependOnThreadsOrTiles) {
