@@ -178,19 +178,51 @@ void WriteToOpenedPath(const Target& target, const char* data, size_t size) {
   if (!failure.empty()) Fail(target.shown, failure);
 }
 
-// The whole file beside the target, renamed into place; nothing is left behind on failure.
+// fsync(fd), retried when interrupted; the error ("" on success). EINVAL means the file
+// cannot be synced at all (a file system without it), which is no failure of the write.
+std::string Sync(int fd) {
+  int result = 0;
+  do {
+    result = ::fsync(fd);
+  } while (result != 0 && errno == EINTR);
+  if (result != 0 && errno != EINVAL) return std::strerror(errno);
+  return {};
+}
+
+// Makes the rename of a file in `folder` durable: fsync on the folder itself. A folder that
+// cannot be opened for reading is left as it is (the file's own data is synced already).
+std::string SyncFolder(const fs::path& folder) {
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return {};
+  const std::string failure = Sync(fd);
+  ::close(fd);
+  return failure;
+}
+
+// The whole file beside the target, synced to disk, renamed into place, and the folder
+// synced: after a crash or power loss the target is the old file or the whole new one.
+// Nothing is left behind on failure.
 void ReplaceAtomically(const Target& target, const char* data, size_t size) {
   const fs::path temporary = TemporaryPathFor(target.file);
   const int fd = CreateExclusive(temporary, target);
   std::string failure;
   if (target.exists && ::fchmod(fd, target.mode) != 0) failure = std::strerror(errno);
   if (failure.empty()) failure = WriteAll(fd, data, size);
+  // Without it a crash soon after the rename can leave an empty or partial file in place.
+  if (failure.empty()) failure = Sync(fd);
   // close() can report a delayed write error (e.g. a full disk on NFS).
   if (::close(fd) != 0 && failure.empty()) failure = std::strerror(errno);
   if (failure.empty()) {
     std::error_code error;
     fs::rename(temporary, target.file, error);
-    if (!error) return;
+    if (!error) {
+      const std::string folder_failure = SyncFolder(FolderOf(target.file));
+      if (!folder_failure.empty())
+        Fail(target.shown, fmt::format("it was renamed into place, but syncing its folder {} "
+                                       "failed: {}",
+                                       FolderOf(target.file).string(), folder_failure));
+      return;
+    }
     failure = error.message();
   }
   std::error_code ignored;

@@ -2,8 +2,9 @@
 // The one way adaptrace writes an output file (images, stats, reports, scene exports).
 // What happens depends on what the path names:
 //   "-"                         standard output, streamed
-//   nothing, or a regular file  a temporary file beside it, renamed into place at the end, so
-//                               a failed or interrupted write never leaves a half-written file
+//   nothing, or a regular file  a temporary file beside it, synced (fsync), renamed into
+//                               place at the end and the folder synced, so a failed or
+//                               interrupted write, or a crash, never leaves a half-written file
 //   a symlink                   followed; the file it finally names is written as above (the
 //                               link stays)
 //   a character or block device, a FIFO (also through a symlink, e.g. /dev/stdout)
