@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "interrupts.h"
+#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -37,12 +38,13 @@ struct CompareArguments {
   bool no_cache = false;
   std::optional<int> width, height;
   int threads = 0;
-  uint64_t seed = 0;
+  std::string seed;  // parsed by ParseSeed
   bool quiet = false;
 };
 
 void RunCompare(const CompareArguments& args) {
   // Everything is checked before the output folder is created or anything rendered.
+  const uint64_t seed = ParseSeed(args.seed);
   CompareRequest request;
   request.effects = ParseCompareEffects(args.effect);
   request.methods = args.methods;
@@ -53,7 +55,11 @@ void RunCompare(const CompareArguments& args) {
                                  args.reference_rays));
   if (args.no_cache && !args.cache.empty())
     throw InputError("--cache and --no-cache: give one of them");
-  SceneDescription description = LoadSceneSource(args.scene);
+  SceneDescription description = [&] {
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
+    return LoadSceneSource(args.scene);
+  }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   CheckImageSize(description.image.width, description.image.height, description.name);
@@ -76,7 +82,7 @@ void RunCompare(const CompareArguments& args) {
 
   RenderOptions options;
   options.threads = args.threads;
-  options.seed = args.seed;
+  options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();
   CompareProgress progress(!args.quiet);
@@ -148,7 +154,7 @@ Command AddCompareCommand(CLI::App& app) {
   compare->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  compare->add_option("--seed", args->seed, "Random seed of the runs")->capture_default_str();
+  AddSeedOption(compare, args->seed, "Random seed of the runs");
   compare->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
   return {compare, [args] { RunCompare(*args); }};
 }

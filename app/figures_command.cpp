@@ -23,6 +23,7 @@
 
 #include "commands.h"
 #include "interrupts.h"
+#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -131,7 +132,7 @@ struct FiguresArguments {
   std::string cache;
   bool no_cache = false;
   int threads = 0;
-  uint64_t seed = 0;
+  std::string seed;  // parsed by ParseSeed
   bool quiet = false;
 };
 
@@ -148,6 +149,7 @@ size_t ThumbnailRun(const ComparePlan& plan, const RenderSettings& scene) {
 }
 
 void RunFigures(const FiguresArguments& args) {
+  const uint64_t seed = ParseSeed(args.seed);
   std::vector<std::string> known;
   for (const FigureSpec& spec : FigureSpecs()) known.emplace_back(spec.name);
   for (const std::string& name : args.only)
@@ -200,7 +202,7 @@ void RunFigures(const FiguresArguments& args) {
 
   RenderOptions options;
   options.threads = args.threads;
-  options.seed = args.seed;
+  options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();
   CompareProgress progress(!args.quiet);
@@ -275,7 +277,7 @@ Command AddFiguresCommand(CLI::App& app) {
   figures->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  figures->add_option("--seed", args->seed, "Random seed of the runs")->capture_default_str();
+  AddSeedOption(figures, args->seed, "Random seed of the runs");
   figures->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
   return {figures, [args] { RunFigures(*args); }};
 }

@@ -10,6 +10,8 @@ namespace adaptrace::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_loading{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "read in a signal handler");
 
 void Write(const char* text) {
   // Only async-signal-safe calls in here.
@@ -17,6 +19,10 @@ void Write(const char* text) {
 }
 
 void OnSignal(int) {
+  if (g_loading.load()) {
+    Write("\nadaptrace: interrupted while loading the scene; nothing written\n");
+    _exit(kInterruptedExitCode);
+  }
   if (g_interrupted.exchange(true)) {
     Write("\nadaptrace: interrupted again, exiting now\n");
     _exit(kInterruptedExitCode);
@@ -38,5 +44,12 @@ const std::atomic<bool>& InstallInterruptHandlers() {
   (void)installed;
   return g_interrupted;
 }
+
+LoadingGuard::LoadingGuard() {
+  InstallInterruptHandlers();
+  g_loading.store(true);
+}
+
+LoadingGuard::~LoadingGuard() { g_loading.store(false); }
 
 }  // namespace adaptrace::cli

@@ -11,17 +11,18 @@
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
 #include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <array>
-#include <charconv>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
 #include "interrupts.h"
 #include "render_outputs.h"
+#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -46,7 +47,7 @@ struct RenderArguments {
   std::string heatmap_scale = "auto";
   std::optional<int> width, height;
   int threads = 0;
-  std::string seed = "0";  // parsed here: CLI11 would wrap -1 and 2^64 silently
+  std::string seed;  // parsed by ParseSeed
   std::string memory_limit;
   int tile_size = 16;
   bool quiet = false;
@@ -124,15 +125,6 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
-uint64_t ParseSeed(const std::string& text) {
-  uint64_t seed = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size())
-    throw InputError(fmt::format(
-        "--seed {}: expected a whole number from 0 to 18446744073709551615 (2^64 - 1)", text));
-  return seed;
-}
-
 // --width and --height are blamed on themselves, not on the scene they override.
 void CheckSizeFlag(const char* flag, const std::optional<int>& value) {
   if (!value) return;
@@ -200,7 +192,11 @@ void RunRender(const RenderArguments& args) {
   CheckSizeFlag("--height", args.height);
   const HeatmapScale heatmap_scale = *ParseHeatmapScale(args.heatmap_scale);  // CLI11 checked it
 
-  SceneDescription description = LoadSceneSource(args.scene);
+  SceneDescription description = [&] {
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
+    return LoadSceneSource(args.scene);
+  }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   ApplyEffectFlags(args, description.render);
@@ -231,7 +227,11 @@ void RunRender(const RenderArguments& args) {
   WarnAboutSettings(args, description);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
-  const Scene scene(std::move(description));
+  const Scene scene = [&] {  // the acceleration structure: seconds for a big mesh
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: building the acceleration structure", !args.quiet);
+    return Scene(std::move(description));
+  }();
   if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
   RenderOptions options;
   options.settings = scene.description().render;
@@ -303,9 +303,7 @@ Command AddRenderCommand(CLI::App& app) {
   render->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  render->add_option("--seed", args->seed, "Random seed, 0 to 2^64 - 1: same seed, same image")
-      ->type_name("UINT64")
-      ->capture_default_str();
+  AddSeedOption(render, args->seed, "Random seed (same seed, same image)");
   render
       ->add_option("--memory-limit", args->memory_limit,
                    "Memory budget, e.g. 8G (default: half of MemAvailable, or "

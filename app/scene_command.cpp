@@ -4,12 +4,14 @@
 #include <adaptrace/scene/builtin_scenes.h>
 #include <adaptrace/scene/scene_file.h>
 #include <adaptrace/scene/scene_source.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <memory>
 
 #include "commands.h"
+#include "interrupts.h"
 #include "render_outputs.h"
 
 namespace adaptrace::cli {
@@ -27,7 +29,11 @@ SceneDescription LoadExported(const std::string& scene) {
 }
 
 void RunExport(const std::string& scene, const std::string& output) {
-  const SceneDescription description = LoadExported(scene);
+  const SceneDescription description = [&] {
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: loading " + scene, true);
+    return LoadExported(scene);
+  }();
   const std::string text = SceneToJson(description);
   // Meshes from files are written inline (scene-format.md): say so, with their size.
   for (const TriangleMesh& mesh : description.meshes)

@@ -5,6 +5,8 @@
 #include <adaptrace/scene/mesh_flatten.h>
 #include <adaptrace/scene/mesh_guards.h>
 #include <adaptrace/scene/mesh_loader.h>
+#include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <assimp/BaseImporter.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -14,6 +16,7 @@
 #include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/Logger.hpp>
+#include <assimp/ProgressHandler.hpp>
 #include <cstring>
 #include <mutex>
 #include <new>
@@ -111,6 +114,33 @@ void CheckFacesAndRepairPrimitiveTypes(const std::filesystem::path& path, const 
   }
 }
 
+// assimp's progress (the OBJ reader reports how far into the file it is) on the status line
+// that a long load shows (util/progress.h).
+class StatusProgress final : public Assimp::ProgressHandler {
+ public:
+  explicit StatusProgress(std::string what) : what_(std::move(what)) { ShowStatus(what_); }
+  bool Update(float fraction) override {
+    if (fraction >= 0 && fraction <= 1) {
+      const int percent = static_cast<int>(100 * fraction);
+      if (percent != shown_) ShowStatus(fmt::format("{} {}%", what_, percent));
+      shown_ = percent;
+    }
+    return true;  // go on
+  }
+
+ private:
+  std::string what_;
+  int shown_ = -1;
+};
+
+// "mesh big.obj (74.4 MB)"
+std::string MeshStatus(const std::filesystem::path& path) {
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) return fmt::format("mesh {}", path.filename().string());
+  return fmt::format("mesh {} ({})", path.filename().string(), FormatBytes(double(size)));
+}
+
 // assimp's message with the file's path, which the error names already, taken out
 // ("... representation for /a/b.stl." becomes "... representation for the file.").
 std::string WithoutPath(std::string message, const std::filesystem::path& path) {
@@ -131,6 +161,8 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
   std::string dropped_data_warning;
   Assimp::Importer importer;
   KeepOnlyImportersFor(importer, path);
+  const std::string status = MeshStatus(path);
+  importer.SetProgressHandler(new StatusProgress(status));  // the importer deletes it
   // Everything but positions and normals only costs memory.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
                               aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
@@ -163,6 +195,7 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
       FailMeshFile(path, fmt::format("malformed mesh: {}", dropped_data_warning));
     }
 
+    ShowStatus(status + ": triangles");
     result = FlattenAssimpScene(path, *scene, transform);
   } catch (const MeshFileError&) {
     throw;

@@ -4,6 +4,7 @@
 #include <adaptrace/scene/scene_file.h>
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -82,6 +83,9 @@ std::string ReadSceneText(const std::filesystem::path& path, uint64_t max_bytes,
     }
     if (n == 0) break;
     length += size_t(n);
+    ShowStatus(sized ? fmt::format("reading {} of {}", FormatBytes(double(length)),
+                                   FormatBytes(double(status.st_size)))
+                     : fmt::format("reading, {} so far", FormatBytes(double(length))));
   }
   text.resize(length);
   return text;
@@ -90,6 +94,7 @@ std::string ReadSceneText(const std::filesystem::path& path, uint64_t max_bytes,
 SceneDescription LoadSceneFile(const std::filesystem::path& path) {
   const uint64_t available = AvailableMemory();
   const std::string text = ReadSceneText(path, MaxSceneTextBytes(available), available);
+  ShowStatus(fmt::format("parsing {}", FormatBytes(double(text.size()))));
   if (path == "-") return ParseSceneText(text, std::string(kStdinName), ".");
   return ParseSceneText(text, path.string(), path.parent_path());
 }

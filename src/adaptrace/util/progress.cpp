@@ -52,6 +52,76 @@ void ProgressReporter::Draw(bool final_line) const {
   std::fflush(stderr);
 }
 
+namespace {
+
+// The current StatusLine, and the lock that keeps it alive while ShowStatus uses it.
+std::mutex g_status_mutex;
+StatusLine* g_status = nullptr;
+
+}  // namespace
+
+StatusLine::StatusLine(std::string label, bool enabled, std::chrono::milliseconds delay)
+    : label_(std::move(label)),
+      start_(std::chrono::steady_clock::now()),
+      drawing_(enabled && isatty(fileno(stderr))) {
+  if (!drawing_) return;
+  {
+    std::lock_guard lock(g_status_mutex);
+    previous_ = g_status;
+    g_status = this;
+  }
+  printer_ = std::thread([this, delay] {
+    std::unique_lock lock(mutex_);
+    if (wake_.wait_for(lock, delay, [this] { return finished_; })) return;
+    while (!finished_) {
+      Draw(false);
+      wake_.wait_for(lock, std::chrono::milliseconds(250));
+    }
+  });
+}
+
+StatusLine::~StatusLine() { Finish(); }
+
+void StatusLine::Set(std::string status) {
+  std::lock_guard lock(mutex_);
+  status_ = std::move(status);
+}
+
+void StatusLine::Finish() {
+  if (!drawing_) return;
+  {
+    std::lock_guard lock(g_status_mutex);
+    if (g_status == this) g_status = previous_;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    if (finished_) return;
+    finished_ = true;
+  }
+  wake_.notify_all();
+  printer_.join();
+  std::lock_guard lock(mutex_);
+  if (drawn_) Draw(true);
+}
+
+void StatusLine::Draw(bool final_line) {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (final_line) {
+    fmt::print(stderr, "\r{}: done in {}\x1b[K\n", label_, FormatDuration(elapsed));
+  } else {
+    fmt::print(stderr, "\r{}{}{} {}\x1b[K", label_, status_.empty() ? "" : ": ", status_,
+               FormatDuration(elapsed));
+  }
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ShowStatus(std::string status) {
+  std::lock_guard lock(g_status_mutex);
+  if (g_status != nullptr) g_status->Set(std::move(status));
+}
+
 std::string FormatDuration(double seconds) {
   if (seconds < 60) return fmt::format("{:.1f} s", seconds);
   const auto whole = static_cast<long>(seconds);

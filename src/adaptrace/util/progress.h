@@ -1,7 +1,7 @@
 #pragma once
-// One progress display for a long render: the tiles add to two atomic counters and a
-// printer thread redraws one terminal line (percentage, elapsed, ETA, Mrays/s) a few
-// times a second. Silent when stderr is not a terminal.
+// Progress on the terminal. One display for a long render: the tiles add to two atomic counters and
+// a printer thread redraws one terminal line (percentage, elapsed, ETA, Mrays/s) a few times a
+// second; and a status line for loading. Silent when stderr is not a terminal.
 
 #include <atomic>
 #include <chrono>
@@ -39,6 +39,41 @@ class ProgressReporter {
   std::condition_variable wake_;
   std::thread printer_;
 };
+
+// One terminal line for work of no known length (loading a scene): "adaptrace: loading
+// scene.json: mesh big.obj (74 MB) 45% 2.1 s", redrawn a few times a second. Drawn only once
+// the work has taken `delay`, so that quick loads stay silent, and only when stderr is a
+// terminal; if it was drawn, it ends as "adaptrace: loading scene.json: done in 3.4 s".
+// While it lives it is the current status line: ShowStatus() anywhere updates it.
+class StatusLine {
+ public:
+  StatusLine(std::string label, bool enabled,
+             std::chrono::milliseconds delay = std::chrono::milliseconds(1000));
+  ~StatusLine();  // finishes the line
+  StatusLine(const StatusLine&) = delete;
+  StatusLine& operator=(const StatusLine&) = delete;
+
+  void Set(std::string status);
+  void Finish();
+
+ private:
+  void Draw(bool final_line);  // with mutex_ held
+
+  std::string label_;
+  std::string status_;
+  std::chrono::steady_clock::time_point start_;
+  bool drawing_ = false;
+  bool drawn_ = false;
+  bool finished_ = false;
+  StatusLine* previous_ = nullptr;  // the current line before this one
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::thread printer_;
+};
+
+// What the current StatusLine says it is doing ("parsing", "mesh big.obj 45%"); nothing
+// without one. Safe from any thread.
+void ShowStatus(std::string status);
 
 // "1 h 02 min", "3.4 s": durations for people.
 std::string FormatDuration(double seconds);
