@@ -15,8 +15,8 @@
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
-#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -45,6 +45,8 @@ struct CompareArguments {
 void RunCompare(const CompareArguments& args) {
   // Everything is checked before the output folder is created or anything rendered.
   const uint64_t seed = ParseSeed(args.seed);
+  CheckSizeFlag("--width", args.width);
+  CheckSizeFlag("--height", args.height);
   CompareRequest request;
   request.effects = ParseCompareEffects(args.effect);
   request.methods = args.methods;
@@ -62,7 +64,8 @@ void RunCompare(const CompareArguments& args) {
   }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
-  CheckImageSize(description.image.width, description.image.height, description.name);
+  CheckImageSize(description.image.width, description.image.height,
+                 args.width || args.height ? "--width/--height" : description.name);
 
   CompareJob job;
   job.scene = args.scene;
@@ -81,7 +84,7 @@ void RunCompare(const CompareArguments& args) {
   PrepareReportFolder(job.out);
 
   RenderOptions options;
-  options.threads = args.threads;
+  options.threads = ThreadsToUse(args.threads);
   options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();

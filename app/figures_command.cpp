@@ -22,8 +22,8 @@
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
-#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -150,6 +150,8 @@ size_t ThumbnailRun(const ComparePlan& plan, const RenderSettings& scene) {
 
 void RunFigures(const FiguresArguments& args) {
   const uint64_t seed = ParseSeed(args.seed);
+  CheckSizeFlag("--width", args.width);
+  CheckSizeFlag("--height", args.height);
   std::vector<std::string> known;
   for (const FigureSpec& spec : FigureSpecs()) known.emplace_back(spec.name);
   for (const std::string& name : args.only)
@@ -175,7 +177,8 @@ void RunFigures(const FiguresArguments& args) {
     job.description = MakeBuiltinScene(spec.name);
     if (args.width) job.description.image.width = *args.width;
     if (args.height) job.description.image.height = *args.height;
-    CheckImageSize(job.description.image.width, job.description.image.height, job.scene);
+    CheckImageSize(job.description.image.width, job.description.image.height,
+                   args.width || args.height ? "--width/--height" : job.scene);
     CompareRequest request;
     request.effects = ParseCompareEffects(spec.effect);
     request.methods = spec.methods;
@@ -201,7 +204,7 @@ void RunFigures(const FiguresArguments& args) {
   for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
 
   RenderOptions options;
-  options.threads = args.threads;
+  options.threads = ThreadsToUse(args.threads);
   options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();

@@ -20,9 +20,9 @@
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
 #include "render_outputs.h"
-#include "seed_option.h"
 
 namespace adaptrace::cli {
 
@@ -125,21 +125,10 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
-// --width and --height are blamed on themselves, not on the scene they override.
-void CheckSizeFlag(const char* flag, const std::optional<int>& value) {
-  if (!value) return;
-  if (*value <= 0)
-    throw InputError(
-        fmt::format("{} {}: the image size must be positive (at least 1 pixel)", flag, *value));
-  if (*value > kMaxImageSide)
-    throw InputError(fmt::format("{} {}: the image size is too large (at most {} per side)", flag,
-                                 *value, kMaxImageSide));
-}
-
 void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
 
 // Warnings about settings that run but waste the time they take.
-void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
+void WarnAboutSettings(const SceneDescription& description) {
   const EffectSettings& dof = description.render.dof;
   if (dof.method != Method::kBaseline && description.camera.aperture_radius == 0)
     Warn(fmt::format(
@@ -147,10 +136,6 @@ void WarnAboutSettings(const RenderArguments& args, const SceneDescription& desc
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
         "e.g. 0.05) or use --dof none",
         MethodName(Effect::kDof, dof.method), description.name, dof.rays));
-  const int granted = GrantedThreads(args.threads);
-  if (args.threads > granted)
-    Warn(fmt::format("--threads {} asked, {} granted ({} cores)", args.threads, granted,
-                     AvailableThreads()));
 }
 
 std::vector<OutputFile> Outputs(const RenderArguments& args,
@@ -224,7 +209,8 @@ void RunRender(const RenderArguments& args) {
   const std::vector<OutputFile> outputs = Outputs(args, heatmap_files);
   CheckDistinctOutputs(outputs);
   for (const OutputFile& output : outputs) CheckWritable(output.path);
-  WarnAboutSettings(args, description);
+  WarnAboutSettings(description);
+  const int threads = ThreadsToUse(args.threads);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
   const Scene scene = [&] {  // the acceleration structure: seconds for a big mesh
@@ -235,7 +221,7 @@ void RunRender(const RenderArguments& args) {
   if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
   RenderOptions options;
   options.settings = scene.description().render;
-  options.threads = args.threads;
+  options.threads = threads;
   options.seed = seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
