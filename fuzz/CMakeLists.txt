@@ -15,6 +15,13 @@ foreach(format obj ply gltf glb)
   target_link_libraries(fuzz_mesh_${format} PRIVATE adaptrace_core)
   target_link_options(fuzz_mesh_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# assimp's OBJ and PLY importers allocate megabyte buffers per file, which under ASan are
+# fresh mappings faulted in page by page: these two keep such blocks for reuse instead
+# (large_block_cache.cpp; its operator new and delete replace the ASan runtime's).
+foreach(format obj ply)
+  target_sources(fuzz_mesh_${format} PRIVATE large_block_cache.cpp)
+  target_link_options(fuzz_mesh_${format} PRIVATE -Wl,--allow-multiple-definition)
+endforeach()
 
 # Not a fuzzer: tools/fuzz.sh uses it to embed the buffers of assimp's .gltf test models.
 add_executable(gltf_embed gltf_embed.cpp)

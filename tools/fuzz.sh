@@ -99,6 +99,29 @@ dict_of() {
   esac
 }
 
+# libFuzzer flags of one target.
+target_flags() {
+  case $1 in
+    # assimp's OBJ and PLY importers leak on most malformed files (known and suppressed,
+    # docs/fuzzing.md). libFuzzer ran each such input again and scanned the heap for leaks,
+    # which took over half of the PLY target's time. LeakSanitizer still checks the whole run
+    # when it ends (a leak of adaptrace's own fails the run), without naming the input: replay
+    # the corpus with -runs=0 to find it.
+    fuzz_mesh_obj | fuzz_mesh_ply) echo -detect_leaks=0 ;;
+  esac
+}
+
+# ASan options added for one target.
+target_asan_options() {
+  case $1 in
+    # ASan keeps freed memory in a 256 MB quarantine before reusing it, so the PLY target's
+    # allocations kept landing on fresh pages, and page faults are slow in a VM: 16 MB
+    # doubled its executions (docs/fuzzing.md). A use after free is still caught while the
+    # memory is among the last 16 MB freed, many inputs' worth.
+    fuzz_mesh_obj | fuzz_mesh_ply) echo :quarantine_size_mb=16 ;;
+  esac
+}
+
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 # Leaks inside libassimp itself are known and not ours to fix (docs/fuzzing.md).
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan_suppressions.txt:print_suppressions=0}
@@ -115,11 +138,12 @@ for target in "${targets[@]}"; do
   seed_corpus "$target" "$corpus"
   echo "adaptrace fuzz: $target for $seconds s (log: $log)" >&2
   status=0
-  # shellcheck disable=SC2086  # FUZZ_FLAGS is a list of flags
-  "$build_dir/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+  # shellcheck disable=SC2086,SC2046  # FUZZ_FLAGS and target_flags are lists of flags
+  ASAN_OPTIONS="$ASAN_OPTIONS$(target_asan_options "$target")" \
+    "$build_dir/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
     -max_len=$max_seed_bytes -dict="$(dict_of "$target")" -print_final_stats=1 \
-    -artifact_prefix="$findings/" ${FUZZ_SEED:+-seed=$FUZZ_SEED} ${FUZZ_FLAGS:-} "$corpus" \
-    >"$log" 2>&1 </dev/null || status=$?
+    $(target_flags "$target") -artifact_prefix="$findings/" ${FUZZ_SEED:+-seed=$FUZZ_SEED} \
+    ${FUZZ_FLAGS:-} "$corpus" >"$log" 2>&1 </dev/null || status=$?
   runs=$(grep -h 'stat::number_of_executed_units' "$log" | awk '{s += $2} END {print s + 0}')
   corpus_size=$(find "$corpus" -type f | wc -l)
   if [ "$status" -ne 0 ]; then
