@@ -29,12 +29,16 @@ SceneDescription LoadExported(const std::string& scene) {
 }
 
 void RunExport(const std::string& scene, const std::string& output) {
-  const SceneDescription description = [&] {
-    const LoadingGuard loading;
-    const StatusLine status("adaptrace: loading " + scene, true);
-    return LoadExported(scene);
-  }();
-  const std::string text = SceneToJson(description);
+  SceneDescription description;
+  std::string text;
+  {
+    const LoadingGuard loading;  // and while the text is made: no file is written yet
+    {
+      const StatusLine status("adaptrace: loading " + scene, true);
+      description = LoadExported(scene);
+    }
+    text = SceneToJson(description);
+  }
   // Meshes from files are written inline (scene-format.md): say so, with their size.
   for (const TriangleMesh& mesh : description.meshes)
     if (std::filesystem::exists(mesh.source))
