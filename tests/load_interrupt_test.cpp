@@ -234,7 +234,9 @@ bool OpenTerminal(Terminal& terminal) {
 // Loads a scene through a FIFO that stalls for 2 s (the status line waits 1 s), then renders it;
 // returns what the CLI wrote on stderr (`on_terminal`: a terminal, else a file) while stalled, and
 // after.
-std::pair<std::string, std::string> StalledLoadOutput(bool on_terminal, const fs::path& folder) {
+std::pair<std::string, std::string> StalledLoadOutput(bool on_terminal, const fs::path& folder,
+                                                      const std::string& rest = kSceneRest,
+                                                      int expected_code = 0) {
   const fs::path scene = folder / "scene.json";
   EXPECT_EQ(::mkfifo(scene.c_str(), 0600), 0);
   Terminal terminal;
@@ -251,7 +253,7 @@ std::pair<std::string, std::string> StalledLoadOutput(bool on_terminal, const fs
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   const std::string stalled =
       on_terminal ? terminal.Drain() : testing::ReadText(folder / "cli.log");
-  WriteAllTo(fifo, kSceneRest);
+  WriteAllTo(fifo, rest);
   ::close(fifo);
   std::string after;
   const auto start = Clock::now();
@@ -270,7 +272,7 @@ std::pair<std::string, std::string> StalledLoadOutput(bool on_terminal, const fs
     waitpid(pid, nullptr, 0);
   }
   after += on_terminal ? terminal.Drain() : testing::ReadText(folder / "cli.log");
-  EXPECT_EQ(code, 0) << after;
+  EXPECT_EQ(code, expected_code) << after;
   return {stalled, after};
 }
 
@@ -280,6 +282,16 @@ TEST(LoadStatus, ASlowLoadShowsWhatItIsDoingOnATerminal) {
   EXPECT_NE(stalled.find("scene.json: reading"), std::string::npos) << stalled;
   EXPECT_NE(after.find("scene.json: done in "), std::string::npos) << after;
   EXPECT_NE(after.find("adaptrace: 8x6 in "), std::string::npos) << after;  // the summary
+}
+
+// A load that ends in an error does not say "done".
+TEST(LoadStatus, ALoadThatFailsEndsAsStopped) {
+  const auto [stalled, after] =
+      StalledLoadOutput(true, testing::FreshFolder("load_status_tty_error"), "\"target\": }", 1);
+  EXPECT_NE(stalled.find("adaptrace: loading "), std::string::npos) << stalled;
+  EXPECT_NE(after.find("scene.json: stopped after "), std::string::npos) << after;
+  EXPECT_EQ(after.find("done in"), std::string::npos) << after;
+  EXPECT_NE(after.find("adaptrace: error: "), std::string::npos) << after;
 }
 
 TEST(LoadStatus, IsSilentWhenStderrIsNotATerminal) {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
 
 namespace adaptrace {
 
@@ -63,7 +64,8 @@ StatusLine* g_status = nullptr;
 StatusLine::StatusLine(std::string label, bool enabled, std::chrono::milliseconds delay)
     : label_(std::move(label)),
       start_(std::chrono::steady_clock::now()),
-      drawing_(enabled && isatty(fileno(stderr))) {
+      drawing_(enabled && isatty(fileno(stderr))),
+      exceptions_(std::uncaught_exceptions()) {
   if (!drawing_) return;
   {
     std::lock_guard lock(g_status_mutex);
@@ -108,7 +110,9 @@ void StatusLine::Draw(bool final_line) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (final_line) {
-    fmt::print(stderr, "\r{}: done in {}\x1b[K\n", label_, FormatDuration(elapsed));
+    const bool failed = std::uncaught_exceptions() > exceptions_;
+    fmt::print(stderr, "\r{}: {} {}\x1b[K\n", label_, failed ? "stopped after" : "done in",
+               FormatDuration(elapsed));
   } else {
     fmt::print(stderr, "\r{}{}{} {}\x1b[K", label_, status_.empty() ? "" : ": ", status_,
                FormatDuration(elapsed));

@@ -43,7 +43,8 @@ class ProgressReporter {
 // One terminal line for work of no known length (loading a scene): "adaptrace: loading
 // scene.json: mesh big.obj (74 MB) 45% 2.1 s", redrawn a few times a second. Drawn only once
 // the work has taken `delay`, so that quick loads stay silent, and only when stderr is a
-// terminal; if it was drawn, it ends as "adaptrace: loading scene.json: done in 3.4 s".
+// terminal; if it was drawn, it ends as "adaptrace: loading scene.json: done in 3.4 s" (or
+// "stopped after 3.4 s" when it ends by an exception, such as an error in the file).
 // While it lives it is the current status line: ShowStatus() anywhere updates it.
 class StatusLine {
  public:
@@ -66,6 +67,7 @@ class StatusLine {
   bool drawn_ = false;
   bool finished_ = false;
   StatusLine* previous_ = nullptr;  // the current line before this one
+  int exceptions_ = 0;              // std::uncaught_exceptions() when it began
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::thread printer_;
