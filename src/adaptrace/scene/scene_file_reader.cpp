@@ -58,6 +58,8 @@ void ReadCamera(const LocatedValue& value, SceneReader& reader) {
     return *culprit;
   };
   const Vec3 view = camera.target - camera.eye;
+  // Far apart enough to overflow, the view direction is not "parallel to up" but infinite.
+  CheckFinite(view, blame({"eye", "target"}), "camera \"target\" - \"eye\"");
   if (!(Length(view) > 0)) {
     blame({"eye", "target"})
         .Fail("camera \"eye\" and \"target\" are the same point, so there is no view direction");
