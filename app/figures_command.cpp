@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
 
 namespace adaptrace::cli {
@@ -131,7 +132,7 @@ struct FiguresArguments {
   std::string cache;
   bool no_cache = false;
   int threads = 0;
-  uint64_t seed = 0;
+  std::string seed;  // parsed by ParseSeed
   bool quiet = false;
 };
 
@@ -148,6 +149,9 @@ size_t ThumbnailRun(const ComparePlan& plan, const RenderSettings& scene) {
 }
 
 void RunFigures(const FiguresArguments& args) {
+  const uint64_t seed = ParseSeed(args.seed);
+  CheckSizeFlag("--width", args.width);
+  CheckSizeFlag("--height", args.height);
   std::vector<std::string> known;
   for (const FigureSpec& spec : FigureSpecs()) known.emplace_back(spec.name);
   for (const std::string& name : args.only)
@@ -173,7 +177,8 @@ void RunFigures(const FiguresArguments& args) {
     job.description = MakeBuiltinScene(spec.name);
     if (args.width) job.description.image.width = *args.width;
     if (args.height) job.description.image.height = *args.height;
-    CheckImageSize(job.description.image.width, job.description.image.height, job.scene);
+    CheckImageSize(job.description.image.width, job.description.image.height,
+                   args.width || args.height ? "--width/--height" : job.scene);
     CompareRequest request;
     request.effects = ParseCompareEffects(spec.effect);
     request.methods = spec.methods;
@@ -199,8 +204,8 @@ void RunFigures(const FiguresArguments& args) {
   for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
 
   RenderOptions options;
-  options.threads = args.threads;
-  options.seed = args.seed;
+  options.threads = ThreadsToUse(args.threads);
+  options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();
   CompareProgress progress(!args.quiet);
@@ -275,7 +280,7 @@ Command AddFiguresCommand(CLI::App& app) {
   figures->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  figures->add_option("--seed", args->seed, "Random seed of the runs")->capture_default_str();
+  AddSeedOption(figures, args->seed, "Random seed of the runs");
   figures->add_flag("-q,--quiet", args->quiet, "No progress and no summary");
   return {figures, [args] { RunFigures(*args); }};
 }

@@ -11,15 +11,16 @@
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
 #include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <array>
-#include <charconv>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
 #include "render_outputs.h"
 
@@ -46,7 +47,7 @@ struct RenderArguments {
   std::string heatmap_scale = "auto";
   std::optional<int> width, height;
   int threads = 0;
-  std::string seed = "0";  // parsed here: CLI11 would wrap -1 and 2^64 silently
+  std::string seed;  // parsed by ParseSeed
   std::string memory_limit;
   int tile_size = 16;
   bool quiet = false;
@@ -143,30 +144,10 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
-uint64_t ParseSeed(const std::string& text) {
-  uint64_t seed = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size())
-    throw InputError(fmt::format(
-        "--seed {}: expected a whole number from 0 to 18446744073709551615 (2^64 - 1)", text));
-  return seed;
-}
-
-// --width and --height are blamed on themselves, not on the scene they override.
-void CheckSizeFlag(const char* flag, const std::optional<int>& value) {
-  if (!value) return;
-  if (*value <= 0)
-    throw InputError(
-        fmt::format("{} {}: the image size must be positive (at least 1 pixel)", flag, *value));
-  if (*value > kMaxImageSide)
-    throw InputError(fmt::format("{} {}: the image size is too large (at most {} per side)", flag,
-                                 *value, kMaxImageSide));
-}
-
 void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
 
 // Warnings about settings that run but waste the time they take.
-void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
+void WarnAboutSettings(const SceneDescription& description) {
   const EffectSettings& dof = description.render.dof;
   if (dof.method != Method::kBaseline && description.camera.aperture_radius == 0)
     Warn(fmt::format(
@@ -174,10 +155,6 @@ void WarnAboutSettings(const RenderArguments& args, const SceneDescription& desc
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
         "e.g. 0.05) or use --dof none",
         MethodName(Effect::kDof, dof.method), description.name, dof.rays));
-  const int granted = GrantedThreads(args.threads);
-  if (args.threads > granted)
-    Warn(fmt::format("--threads {} asked, {} granted ({} cores)", args.threads, granted,
-                     AvailableThreads()));
 }
 
 std::vector<OutputFile> Outputs(const RenderArguments& args,
@@ -219,7 +196,11 @@ void RunRender(const RenderArguments& args) {
   CheckSizeFlag("--height", args.height);
   const HeatmapScale heatmap_scale = *ParseHeatmapScale(args.heatmap_scale);  // CLI11 checked it
 
-  SceneDescription description = LoadSceneSource(args.scene);
+  SceneDescription description = [&] {
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
+    return LoadSceneSource(args.scene);
+  }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   ApplyEffectFlags(args, description.render);
@@ -247,14 +228,19 @@ void RunRender(const RenderArguments& args) {
   const std::vector<OutputFile> outputs = Outputs(args, heatmap_files);
   CheckDistinctOutputs(outputs);
   for (const OutputFile& output : outputs) CheckWritable(output.path);
-  WarnAboutSettings(args, description);
+  WarnAboutSettings(description);
+  const int threads = ThreadsToUse(args.threads);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
-  const Scene scene(std::move(description));
+  const Scene scene = [&] {  // the acceleration structure: seconds for a big mesh
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: building the acceleration structure", !args.quiet);
+    return Scene(std::move(description));
+  }();
   if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
   RenderOptions options;
   options.settings = scene.description().render;
-  options.threads = args.threads;
+  options.threads = threads;
   options.seed = seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
@@ -322,9 +308,7 @@ Command AddRenderCommand(CLI::App& app) {
   render->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  render->add_option("--seed", args->seed, "Random seed, 0 to 2^64 - 1: same seed, same image")
-      ->type_name("UINT64")
-      ->capture_default_str();
+  AddSeedOption(render, args->seed, "Random seed (same seed, same image)");
   render
       ->add_option("--memory-limit", args->memory_limit,
                    "Memory budget, e.g. 8G (default: half of MemAvailable, or "
