@@ -53,6 +53,7 @@ struct RenderArguments {
   bool frame = false;
   std::array<EffectFlags, kEffectCount> effects;
   std::optional<std::string> sampler;
+  std::optional<float> target_error;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -66,6 +67,10 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
     if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
   }
   if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
+  if (args.target_error) {
+    ValidateTargetError(*args.target_error, fmt::format("--target-error {}", *args.target_error));
+    settings.target_error = *args.target_error;
+  }
   ValidateRenderSettings(settings, "command line");
 }
 
@@ -87,6 +92,12 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                    "sobol (Owen-scrambled Sobol: stratified in power-of-two prefixes); "
                    "overrides the scene's render.sampler")
       ->check(CLI::IsMember({"independent", "sobol"}));
+  render
+      ->add_option("--target-error", args.target_error,
+                   fmt::format("auto methods: the relMSE of each pixel's mean to sample to "
+                               "(default {:g}); overrides the scene's render.target_error",
+                               kDefaultTargetError))
+      ->type_name("RELMSE");
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];
@@ -177,11 +188,14 @@ std::vector<std::string> WriteHeatmaps(const std::vector<HeatmapFile>& files, He
   std::vector<std::string> written;
   for (const HeatmapFile& file : files) {
     const ReadableHeatmap map =
-        file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
-                    : ReadableCombinedHeatmap(result.film, options.settings, scale);
+        file.error    ? ReadableErrorHeatmap(result.film)
+        : file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
+                      : ReadableCombinedHeatmap(result.film, options.settings, scale);
     WritePng(file.path, map.image);
     written.push_back(fmt::format("{} ({} {})", file.path, map.range.Describe(),
-                                  file.effect ? "rays per point" : "rays per pixel"));
+                                  file.error    ? "digits, -log10 of the estimated relMSE"
+                                  : file.effect ? "rays per point"
+                                                : "rays per pixel"));
   }
   return written;
 }
@@ -292,6 +306,7 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
       "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
       "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
+      "  adaptrace render --aa auto --target-error 1e-4    sample each pixel to relMSE 1e-4\n"
       "  adaptrace render mesh-scene.json --frame          camera moved to see the whole scene\n"
       "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();

@@ -36,6 +36,8 @@ std::vector<HeatmapFile> PlanHeatmaps(const std::string& heatmap, const std::str
     files.push_back({WithSuffix(base, "-overlay"), e, true});
   }
   if (only_effect.empty()) files.push_back({WithSuffix(heatmap, "-combined"), std::nullopt, false});
+  if (only_effect.empty() && UsesPixelAuto(settings))
+    files.push_back({WithSuffix(heatmap, "-error"), std::nullopt, false, true});
   return files;
 }
 

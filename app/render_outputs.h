@@ -20,10 +20,12 @@ struct HeatmapFile {
   std::string path;
   std::optional<Effect> effect;
   bool overlay = false;
+  bool error = false;  // the auto methods' error estimate (FILE-error.png)
 };
 
 // --heatmap FILE: for each effect that is on, FILE-<effect>.png and FILE-<effect>-overlay.png,
-// plus FILE-combined.png; with --heatmap-effect E, just FILE.png and FILE-overlay.png for E.
+// plus FILE-combined.png and, when an auto method estimates the error, FILE-error.png; with
+// --heatmap-effect E, just FILE.png and FILE-overlay.png for E.
 std::vector<HeatmapFile> PlanHeatmaps(const std::string& heatmap, const std::string& only_effect,
                                       const RenderSettings& settings);
 

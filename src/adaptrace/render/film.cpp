@@ -25,6 +25,12 @@ Film::Film(int width, int height, std::array<bool, kEffectCount> tracked)
     if (tracked[i]) effects_[i].resize(size_);
 }
 
+double Film::MeanErrorEstimate() const {
+  double sum = 0;
+  for (float e : error_estimate_) sum += e;
+  return error_estimate_.empty() ? 0.0 : sum / static_cast<double>(error_estimate_.size());
+}
+
 RayCounts Film::TotalRays() const {
   RayCounts total;
   for (size_t i = 0; i < size_; ++i) total += rays_[i];
@@ -54,6 +60,8 @@ Image Film::ToImage() const {
     add_layer(fmt::format("effect.{}.refined", EffectName(e)),
               [&](size_t i) { return counts[i].refined; });
   }
+  if (tracks_error_estimate())
+    add_layer("estimated_relmse", [&](size_t i) { return error_estimate_[i]; });
   return image;
 }
 

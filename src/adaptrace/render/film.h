@@ -46,9 +46,18 @@ class Film {
     return effects_[static_cast<int>(e)][Index(x, y)];
   }
 
+  // The `auto` methods' estimate of each pixel's relMSE (the "estimated_relmse" layer): kept
+  // once asked for, 0 where nothing estimated it.
+  void TrackErrorEstimate() { error_estimate_.assign(size_, 0.0f); }
+  bool tracks_error_estimate() const { return !error_estimate_.empty(); }
+  void SetErrorEstimate(int x, int y, float relmse) { error_estimate_[Index(x, y)] = relmse; }
+  float error_estimate(int x, int y) const { return error_estimate_[Index(x, y)]; }
+  // The mean of the estimate over the image: the estimated relMSE of the whole image.
+  double MeanErrorEstimate() const;
+
   RayCounts TotalRays() const;
-  // Colour plus one layer per ray kind ("rays.camera", ...) and per tracked effect
-  // ("effect.aa.rays", ...).
+  // Colour plus one layer per ray kind ("rays.camera", ...), per tracked effect
+  // ("effect.aa.rays", ...) and the error estimate when tracked ("estimated_relmse").
   Image ToImage() const;
 
  private:
@@ -70,6 +79,7 @@ class Film {
   Uninitialised<Rgb> colour_;
   Uninitialised<BasicRayCounts<uint32_t>> rays_;
   std::array<std::vector<BasicEffectCounts<uint32_t>>, kEffectCount> effects_;
+  std::vector<float> error_estimate_;
 };
 
 }  // namespace adaptrace

@@ -21,7 +21,13 @@ PixelEstimator::PixelEstimator(const Scene& scene, const RenderSettings& setting
       integrator_(scene, settings),
       sampler_(settings),
       one_ray_per_pixel_(sampler_.samples_per_pixel() == 1 && !IsAdaptive(settings.aa.method) &&
-                         !IsAdaptive(settings.motion.method)) {
+                         !IsAdaptive(settings.motion.method) && !UsesPixelAuto(settings)),
+      auto_(UsesPixelAuto(settings)),
+      auto_schedule_(kAutoMinSamples, sampler_.samples_per_pixel()) {
+  auto_settings_.min_samples = auto_schedule_.first();
+  auto_settings_.max_samples = auto_schedule_.max();
+  auto_settings_.target_error = settings.target_error;
+  auto_settings_.gated_samples = std::min(auto_schedule_.max(), 4 * auto_schedule_.first());
   for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
     if (settings[e].method != Method::kBaseline) pixel_timer_mask_ |= EffectTimer::Bit(e);
 }
@@ -29,7 +35,8 @@ PixelEstimator::PixelEstimator(const Scene& scene, const RenderSettings& setting
 void PixelEstimator::CountPixel(PixelCounts& counts, uint32_t camera_rays, bool refined) const {
   counts.rays.camera += camera_rays;
   for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
-    counts.effect(e).AddPoint(camera_rays, refined && IsAdaptive(settings_[e].method));
+    counts.effect(e).AddPoint(camera_rays, refined && (IsAdaptive(settings_[e].method) ||
+                                                       settings_[e].method == Method::kAuto));
 }
 
 Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
@@ -52,7 +59,8 @@ Rgb PixelEstimator::Estimate(int x, int y, PixelCounts& counts) const {
 }
 
 void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids, int count,
-                           const PixelStreams& pixel, PixelCounts& counts, Rgb* colours) const {
+                           const PixelStreams& pixel, PixelCounts& counts, Rgb* colours,
+                           SurfaceKey* keys) const {
   Ray rays[kPacket];
   HitPacket hits;
   RandomStream paths[kPacket];
@@ -63,6 +71,11 @@ void PixelEstimator::Trace(const CameraSample* samples, const uint64_t* path_ids
     const int n = std::min(kPacket, count - j0);
     scene_.camera().GenerateRays(samples + j0, n, rays);
     scene_.accelerator().IntersectPacket(rays, n, &hits);
+    if (keys)
+      for (int i = 0; i < n; ++i)
+        keys[j0 + i] = hits.found[i] ? SurfaceKey{true, hits.material[i], hits.light[i],
+                                                  hits.geometric_normal[i], hits.t[i]}
+                                     : SurfaceKey{};
     for (int i = 0; i < n; ++i) paths[i] = integrator_.Branch(pixel.pixel, path_ids[j0 + i]);
     if (n == 1) {  // a lone ray (SQM): the scalar path has no lanes to fill
       const SurfaceHit hit = hits[0];
@@ -193,6 +206,50 @@ Rgb PixelEstimator::MotionTested(int x, int y, const PixelStreams& pixel,
       AdaptiveMotion(domain, sampler_.samples_per_pixel(), settings_.motion.eps);
   CountPixel(counts, static_cast<uint32_t>(result.rays), result.refined);
   return result.colour;
+}
+
+// The pixel as the auto method's domain (adaptive/auto_method.h): sample j is camera sample
+// j of the joint sequence on path stream kPath + j, as the uniform method's; each one's
+// colour goes into the blocked mean and what it hit into the surface gate.
+void PixelEstimator::AutoStep(int x, int y, AutoPixel& state) const {
+  const EffectTimer timer(pixel_timer_mask_);
+  const PixelStreams pixel = sampler_.Streams(PixelStream(seed_, x, y, settings_.sampler));
+  struct Domain {
+    const PixelEstimator& estimator;
+    int x, y;
+    const PixelStreams& pixel;
+    AutoPixel& state;
+    void DrawInto(int begin, int end, BlockedMean& mean) {
+      CameraSample samples[kPacket];
+      uint64_t ids[kPacket];
+      Rgb colours[kPacket];
+      SurfaceKey keys[kPacket];
+      for (int j0 = begin; j0 < end; j0 += kPacket) {
+        const int n = std::min(kPacket, end - j0);
+        for (int i = 0; i < n; ++i) {
+          samples[i] = estimator.sampler_.Sample(x, y, j0 + i, pixel);
+          ids[i] = streams::kPath + j0 + i;
+        }
+        estimator.Trace(samples, ids, n, pixel, state.counts, colours, keys);
+        for (int i = 0; i < n; ++i) {
+          mean.Add(colours[i]);
+          state.gate.Add(keys[i]);
+        }
+      }
+    }
+    bool Gated() const { return state.gate.Differs(); }
+  } domain{*this, x, y, pixel, state};
+  if (state.point.count() == 0)
+    state.point.Start(domain, auto_schedule_);
+  else
+    state.point.Continue(domain, auto_schedule_);
+}
+
+PixelCounts PixelEstimator::AutoCounts(const AutoPixel& state) const {
+  PixelCounts counts = state.counts;
+  CountPixel(counts, static_cast<uint32_t>(state.point.count()),
+             state.point.count() > auto_schedule_.first());
+  return counts;
 }
 
 }  // namespace adaptrace

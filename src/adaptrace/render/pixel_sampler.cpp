@@ -21,9 +21,9 @@ PixelStreams PixelSampler::Streams(const RandomStream& pixel) const {
   if (settings_.aa.method != Method::kBaseline) out.film = pixel.Child(streams::kFilm);
   // Under the Sobol sampler the film position, lens and time of camera sample j are
   // dimensions 0-1, 2-3 and 4 of one sequence's point j: stratified together.
-  if (settings_.motion.method == Method::kJittered)
+  if (settings_.motion.method == Method::kJittered || settings_.motion.method == Method::kAuto)
     out.time = pixel.Child(streams::kTime).WithDimensions(4);
-  if (settings_.dof.method == Method::kUniform)
+  if (settings_.dof.method == Method::kUniform || settings_.dof.method == Method::kAuto)
     out.lens = pixel.Child(streams::kLens).WithDimensions(2);
   return out;
 }
@@ -35,6 +35,7 @@ Vec2 PixelSampler::FilmOffset(int j, const PixelStreams& pixel) const {
       return pixel.film.Uniform2D(Slot(j, aa.rays));
     case Method::kFum:
     case Method::kTum:
+    case Method::kAuto:  // one sequence that the count may double into
       return pixel.film.Uniform2D(j);
     case Method::kStratified: {
       const int slot = Slot(j, aa.rays);
@@ -55,9 +56,13 @@ CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pix
   } else if (motion.method == Method::kJittered) {
     const int slot = Slot(j, motion.rays);
     sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
+  } else if (motion.method == Method::kAuto) {
+    sample.time = pixel.time.Uniform(j);
   }
   if (settings_.dof.method == Method::kUniform)
     sample.lens = pixel.lens.Uniform2D(Slot(j, settings_.dof.rays));
+  else if (settings_.dof.method == Method::kAuto)
+    sample.lens = pixel.lens.Uniform2D(j);
   return sample;
 }
 

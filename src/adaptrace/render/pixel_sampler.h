@@ -5,6 +5,8 @@
 //     N = max(N_aa, N_motion, N_dof)
 // camera rays (an effect that is off counts 1); an effect with fewer samples than N
 // reuses its pattern cyclically (sample j uses that effect's slot j mod N_effect).
+// Effects that are `auto` take sample j of their sequence itself (film, lens and time are
+// dimensions 0-1, 2-3 and 4 of one Sobol point), so a count that doubles continues them.
 
 #include <adaptrace/render/camera.h>
 #include <adaptrace/scene/render_settings.h>
@@ -36,7 +38,8 @@ class PixelSampler {
   // The same with the position inside the pixel given (offset in [0,1)^2), e.g. by SQM.
   CameraSample SampleAt(int x, int y, int j, const PixelStreams& pixel, Vec2 offset) const;
   // Where in the pixel sample j lands: the centre without antialiasing, uniformly random
-  // for uniform, FUM and TUM (their samples continue one sequence), jittered for stratified.
+  // for uniform, FUM, TUM and auto (their samples continue one sequence), jittered for
+  // stratified.
   Vec2 FilmOffset(int j, const PixelStreams& pixel) const;
 
  private:

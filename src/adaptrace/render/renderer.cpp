@@ -1,14 +1,11 @@
+#include <adaptrace/render/auto_passes.h>
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/pixel_estimator.h>
 #include <adaptrace/render/renderer.h>
 #include <adaptrace/render/sample_streams.h>
+#include <adaptrace/render/tile_loop.h>
 #include <adaptrace/util/progress.h>
-#include <adaptrace/util/thread_sanitizer.h>
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <array>
 #include <chrono>
@@ -17,18 +14,6 @@
 namespace adaptrace {
 
 namespace {
-
-struct Tile {
-  int x0, y0, x1, y1;
-};
-
-std::vector<Tile> MakeTiles(int width, int height, int size) {
-  std::vector<Tile> tiles;
-  for (int y = 0; y < height; y += size)
-    for (int x = 0; x < width; x += size)
-      tiles.push_back({x, y, std::min(x + size, width), std::min(y + size, height)});
-  return tiles;
-}
 
 constexpr int kPacket = Accelerator::kPacketSize;
 
@@ -155,6 +140,7 @@ int GrantedThreads(int requested) {
 }
 
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
+  if (UsesPixelAuto(options.settings)) return RenderAutoPasses(scene, options);
   const int width = scene.camera().width(), height = scene.camera().height();
   RenderResult result{
       Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}};
@@ -170,29 +156,15 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   {
     ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
                               options.show_progress);
-    tbb::task_arena arena(threads);
-    // TBB's hand-overs are invisible to TSan (thread_sanitizer.h): state them, with one
-    // address per direction so that the tiles stay unordered among themselves.
-    TsanRelease(&tiles);  // the film and the scene, made here, to the workers
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, tiles.size(), 1), [&](const auto& range) {
-        TsanAcquire(&tiles);
-        for (size_t i = range.begin(); i != range.end(); ++i) {
-          const Tile& tile = tiles[i];
-          size_t pixels_done = 0;
-          SetThreadEffectTicks(&effect_ticks.local());
-          const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
-          SetThreadEffectTicks(nullptr);
-          progress.Add(pixels_done, counts.rays.total());
-          // Integer sums: the order tiles finish in cannot change the totals.
-          std::lock_guard lock(totals_mutex);
-          result.counts += counts;
-          result.pixels_done += pixels_done;
-        }
-        TsanRelease(&result);  // the tiles' pixels, to the caller below
-      });
+    ForEachTile(tiles, threads, effect_ticks, [&](const Tile& tile) {
+      size_t pixels_done = 0;
+      const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
+      progress.Add(pixels_done, counts.rays.total());
+      // Integer sums: the order tiles finish in cannot change the totals.
+      std::lock_guard lock(totals_mutex);
+      result.counts += counts;
+      result.pixels_done += pixels_done;
     });
-    TsanAcquire(&result);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(

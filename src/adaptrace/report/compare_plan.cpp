@@ -68,7 +68,9 @@ ComparePlan PlanMethods(const RenderSettings& scene_settings, const CompareReque
   if (request.methods.empty()) {
     for (std::string_view name : names) {
       const Method m = *ParseMethod(effect, name);
-      if (m != Method::kStratified && m != Method::kJittered) chosen.push_back(name);
+      // auto (issue 20) joins the default runs with its target-error sweep, not yet.
+      if (m != Method::kStratified && m != Method::kJittered && m != Method::kAuto)
+        chosen.push_back(name);
     }
   } else {
     std::set<std::string> seen;

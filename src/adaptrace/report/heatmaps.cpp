@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace adaptrace {
 
@@ -56,7 +57,7 @@ float EffectHeat(const Film& film, Effect effect, const EffectSettings& settings
 bool SpentExtraRays(const Film& film, Effect effect, const EffectSettings& settings, int x, int y) {
   if (!film.tracks(effect)) return false;
   const auto& counts = film.effect(effect, x, y);
-  if (IsAdaptive(settings.method)) return counts.refined > 0;
+  if (IsAdaptive(settings.method) || settings.method == Method::kAuto) return counts.refined > 0;
   return counts.points > 0 && counts.rays > counts.points;
 }
 
@@ -124,7 +125,8 @@ Rgb RefinedTint(const Film& film, const RenderSettings& settings, int x, int y) 
   Effect single = Effect::kAa;
   bool aa = false, glossy = false;
   for (Effect e : kAllEffects) {
-    if (!IsAdaptive(settings[e].method) || !SpentExtraRays(film, e, settings[e], x, y)) continue;
+    const bool adaptive = IsAdaptive(settings[e].method) || settings[e].method == Method::kAuto;
+    if (!adaptive || !SpentExtraRays(film, e, settings[e], x, y)) continue;
     ++count;
     single = e;
     aa |= e == Effect::kAa;
@@ -197,6 +199,30 @@ ReadableHeatmap ReadableCombinedHeatmap(const Film& film, const RenderSettings& 
     return TintedGrey(RefinedTint(film, settings, x, y), range(total(x, y)));
   });
   return {WithLegend(map, range, [](float t) { return TintedGrey(Rgb(1.0f), t); }), range};
+}
+
+float ErrorDigits(float relmse) {
+  if (!(relmse > 0)) return kErrorMapMaxDigits;
+  return std::clamp(-std::log10(relmse), 0.0f, kErrorMapMaxDigits);
+}
+
+ReadableHeatmap ReadableErrorHeatmap(const Film& film) {
+  const Rgb colour(0.65f, 0.35f, 1.0f);  // violet: no effect's colour
+  double low = kErrorMapMaxDigits, high = 0;
+  if (film.tracks_error_estimate())
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x) {
+        const double d = ErrorDigits(film.error_estimate(x, y));
+        low = std::min(low, d), high = std::max(high, d);
+      }
+  const HeatRange range = high >= low ? HeatRange{false, low, high} : HeatRange{false, 0, 0};
+  // More digits = less error = darker.
+  const auto ramp = [&](float t) { return HeatRamp(colour, 1.0f - t); };
+  const Image map = MakeImage(film, [&](int x, int y) {
+    if (!film.tracks_error_estimate()) return Rgb(0.0f);
+    return ramp(range(ErrorDigits(film.error_estimate(x, y))));
+  });
+  return {WithLegend(map, range, ramp), range};
 }
 
 }  // namespace adaptrace

@@ -76,4 +76,12 @@ ReadableHeatmap ReadableEffectHeatmap(const Film& film, Effect effect, HeatmapSc
 ReadableHeatmap ReadableCombinedHeatmap(const Film& film, const RenderSettings& settings,
                                         HeatmapScale scale);
 
+// The `auto` methods' per-pixel error estimate (film.tracks_error_estimate()), as digits of
+// accuracy: -log10 of the estimated relMSE (3 = 1e-3), clamped to [0, 9], on a linear
+// scale over the image's own range; the brightest pixels are the least accurate. A pixel
+// estimated at 0 (all samples equal) counts as 9. The legend gives the digits.
+inline constexpr float kErrorMapMaxDigits = 9;
+float ErrorDigits(float relmse);
+ReadableHeatmap ReadableErrorHeatmap(const Film& film);
+
 }  // namespace adaptrace

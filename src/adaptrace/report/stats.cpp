@@ -24,6 +24,9 @@ nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
   json["settings"] = {{"rays", settings.rays}, {"eps", std::stod(fmt::format("{}", settings.eps))}};
   if (settings.method == Method::kSqm)
     json["settings"].update({{"sqm_depth", settings.sqm_depth}, {"sqm_reuse", settings.sqm_reuse}});
+  // The auto pixel effects share one estimate: the pixel's, over position, time and lens.
+  if (settings.method == Method::kAuto && result.film.tracks_error_estimate())
+    json["estimated_relmse"] = result.film.MeanErrorEstimate();
   return json;
 }
 }  // namespace
@@ -46,11 +49,18 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
                    {"total", rays.total()}};
   stats["mrays_per_s"] = MraysPerSecond(result);
   stats["nonfinite_samples"] = result.counts.nonfinite;
-  stats["settings"] = {{"max_depth", scene.max_depth},
-                       {"tile_size", options.tile_size},
-                       {"width", scene.image.width},
-                       {"height", scene.image.height},
-                       {"seed", options.seed}};
+  // The auto methods' estimate of the image's relMSE (the mean of the per-pixel estimates,
+  // the "estimated_relmse" EXR layer); null when no auto method estimated it.
+  stats["estimated_relmse"] = result.film.tracks_error_estimate()
+                                  ? nlohmann::json(result.film.MeanErrorEstimate())
+                                  : nlohmann::json(nullptr);
+  stats["settings"] = {
+      {"max_depth", scene.max_depth},
+      {"tile_size", options.tile_size},
+      {"width", scene.image.width},
+      {"height", scene.image.height},
+      {"seed", options.seed},
+      {"target_error", std::stod(fmt::format("{}", options.settings.target_error))}};
   for (Effect e : kAllEffects)
     stats["effects"][std::string(EffectName(e))] =
         EffectJson(e, options.settings[e], result.counts.effect(e), result);
@@ -65,6 +75,9 @@ std::string RenderSummary(const RenderOptions& options, const RenderResult& resu
   std::string summary = fmt::format("{}x{} in {:.3f} s on {} threads: {} = {} rays, {:.2f} Mrays/s",
                                     result.film.width(), result.film.height(), result.seconds,
                                     result.threads, kinds, r.total(), MraysPerSecond(result));
+  if (result.film.tracks_error_estimate())
+    summary += fmt::format("\n  estimated relMSE {:.3g} (target {:g} per pixel)",
+                           result.film.MeanErrorEstimate(), options.settings.target_error);
   for (Effect e : kAllEffects) {
     const EffectSettings& settings = options.settings[e];
     const auto& c = result.counts.effect(e);

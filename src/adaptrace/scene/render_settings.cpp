@@ -14,7 +14,8 @@ using NamedMethod = std::pair<std::string_view, Method>;
 const std::vector<NamedMethod>& MethodTable(Effect effect) {
   static const std::vector<NamedMethod> aa = {
       {"none", Method::kNone}, {"uniform", Method::kUniform}, {"stratified", Method::kStratified},
-      {"sqm", Method::kSqm},   {"fum", Method::kFum},         {"tum", Method::kTum}};
+      {"sqm", Method::kSqm},   {"fum", Method::kFum},         {"tum", Method::kTum},
+      {"auto", Method::kAuto}};
   static const std::vector<NamedMethod> shadows = {{"hard", Method::kHard},
                                                    {"uniform", Method::kUniform},
                                                    {"sqm", Method::kSqm},
@@ -25,9 +26,10 @@ const std::vector<NamedMethod>& MethodTable(Effect effect) {
   static const std::vector<NamedMethod> motion = {{"none", Method::kNone},
                                                   {"uniform", Method::kUniform},
                                                   {"jittered", Method::kJittered},
-                                                  {"adaptive", Method::kAdaptive}};
-  static const std::vector<NamedMethod> dof = {{"none", Method::kNone},
-                                               {"uniform", Method::kUniform}};
+                                                  {"adaptive", Method::kAdaptive},
+                                                  {"auto", Method::kAuto}};
+  static const std::vector<NamedMethod> dof = {
+      {"none", Method::kNone}, {"uniform", Method::kUniform}, {"auto", Method::kAuto}};
   switch (effect) {
     case Effect::kAa:
       return aa;
@@ -129,6 +131,19 @@ bool IsAdaptive(Method method) {
   }
 }
 
+bool UsesPixelAuto(const RenderSettings& settings) {
+  return settings.aa.method == Method::kAuto || settings.motion.method == Method::kAuto ||
+         settings.dof.method == Method::kAuto;
+}
+
+void ValidateTargetError(float target_error, const std::string& where) {
+  if (!(target_error > 0) || !std::isfinite(target_error))
+    throw InputError(
+        fmt::format("{}: target error must be a finite number > 0 (a relMSE such as "
+                    "1e-4), got {}",
+                    where, target_error));
+}
+
 void ValidateEffectSettings(Effect effect, const EffectSettings& s, const std::string& where) {
   const std::string_view name = EffectName(effect);
   if (s.rays < 1 || s.rays > kMaxRaysPerPoint)
@@ -149,6 +164,15 @@ void ValidateRenderSettings(const RenderSettings& settings, const std::string& w
         "{}: aa {} and motion adaptive cannot be combined: both decide a pixel's camera rays; "
         "use an adaptive method for one and uniform for the other",
         where, MethodName(Effect::kAa, settings.aa.method)));
+  ValidateTargetError(settings.target_error, where);
+  // auto decides the pixel's camera samples; so would the paper's pixel methods.
+  if (UsesPixelAuto(settings))
+    for (Effect e : {Effect::kAa, Effect::kMotion})
+      if (IsAdaptive(settings[e].method))
+        throw InputError(fmt::format(
+            "{}: {} {} cannot be combined with auto on another pixel effect: both decide a "
+            "pixel's camera rays; use auto for all of them, or uniform beside auto",
+            where, EffectName(e), MethodName(e, settings[e].method)));
 }
 
 }  // namespace adaptrace

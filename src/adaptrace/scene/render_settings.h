@@ -32,6 +32,7 @@ enum class Method {
   kFpm,                 // full penumbra method (shadows)
   kTpm,                 // thresholded penumbra method (shadows)
   kAdaptive,            // glossy: 4 test rays then doubling; motion: 5 test times then full N
+  kAuto,                // aa, motion, dof: statistical stopping at a target error (auto_method.h)
   kNone = kBaseline,    // aa, motion, dof
   kHard = kBaseline,    // shadows
   kMirror = kBaseline,  // glossy
@@ -46,6 +47,10 @@ struct EffectSettings {
   bool operator==(const EffectSettings&) const = default;
 };
 
+// The default --target-error: the default scene at 320x240 shows no visible noise there
+// (docs/benchmarks.md, "auto").
+inline constexpr float kDefaultTargetError = 2e-4f;
+
 struct RenderSettings {
   EffectSettings aa{Method::kBaseline, 256, 0.05f};
   EffectSettings shadows{Method::kBaseline, 256, 0.01f};
@@ -54,6 +59,8 @@ struct RenderSettings {
   EffectSettings dof{Method::kBaseline, 256, 0.05f};
   // Where every domain's samples come from (pixel position, lens, time, light, lobe).
   SampleSequence sampler = SampleSequence::kSobol;
+  // The relMSE of each point's mean that the `auto` methods sample to (--target-error).
+  float target_error = kDefaultTargetError;
   bool operator==(const RenderSettings&) const = default;
 
   EffectSettings& operator[](Effect e);
@@ -74,7 +81,11 @@ std::string_view MethodName(Effect effect, Method method);
 // The method called `name` for `effect`, or nothing when the effect has no such method.
 std::optional<Method> ParseMethod(Effect effect, std::string_view name);
 
+// The paper's adaptive methods (a test with an eps); `auto` is not one of them.
 bool IsAdaptive(Method method);
+// Whether some pixel effect (aa, motion, dof) is `auto`: the pixel's estimator then decides
+// its camera samples over all of them at once.
+bool UsesPixelAuto(const RenderSettings& settings);
 
 // "independent", "sobol": the names of --sampler and the scene files' "sampler".
 std::string_view SamplerName(SampleSequence sampler);
@@ -84,6 +95,10 @@ std::optional<SampleSequence> ParseSampler(std::string_view name);
 // the pixel domain (an adaptive antialiasing method and adaptive motion blur would both
 // decide the same pixel's camera rays).
 void ValidateRenderSettings(const RenderSettings& settings, const std::string& where);
+
+// Refuses a target error that is not a finite number > 0: throws InputError whose message
+// starts with `where`.
+void ValidateTargetError(float target_error, const std::string& where);
 
 // Refuses ray counts < 1 or > kMaxRaysPerPoint, negative eps, SQM depths outside 0..8:
 // throws InputError whose message starts with `where`.

@@ -110,6 +110,7 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   std::vector<std::string_view> effects;
   for (Effect effect : kAllEffects) effects.push_back(EffectName(effect));
   effects.push_back("sampler");
+  effects.push_back("target_error");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
   if (const LocatedValue* sampler = object.Optional("sampler")) {
@@ -120,6 +121,9 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
           fmt::format("unknown sampler {}; samplers are \"independent\", \"sobol\"", Quoted(name)));
     }
     render.sampler = *parsed;
+  }
+  if (const LocatedValue* target = object.Optional("target_error")) {
+    render.target_error = ReadPositiveFloat(*target, "render \"target_error\"");
   }
   for (Effect effect : kAllEffects) {
     if (const LocatedValue* settings = object.Optional(EffectName(effect))) {

@@ -135,6 +135,7 @@ std::string SceneToJson(const SceneDescription& scene) {
     }
     render[std::string(EffectName(effect))] = json;
   }
+  render["target_error"] = FloatJson(scene.render.target_error);
   root["render"] = render;
 
   OrderedJson materials = OrderedJson::object();

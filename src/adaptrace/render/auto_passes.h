@@ -1,0 +1,21 @@
+#pragma once
+// The `auto` pixel methods over the whole image, in passes (as Cycles' adaptive sampling):
+//   pass 0   every pixel draws the forced minimum (PixelEstimator::AutoStep)
+//   then     a pixel that took part in every pass so far asks for more when its estimated
+//            relMSE is above the target, or when a gate is open below the gated floor (its
+//            samples hit different surfaces, its first sample another surface than a
+//            neighbour's, or a moving object's swept footprint covers it); the asks are
+//            dilated to the 8 neighbours, and those pixels double their count in the next
+//            pass, until none asks or all reached the maximum
+// Decisions use only the previous pass's per-pixel results, and a pixel's samples are a
+// deterministic continuation, so the image is the same bits for any threads and tiles.
+// The film holds the best image so far after every pass (and on cancel).
+
+#include <adaptrace/render/renderer.h>
+
+namespace adaptrace {
+
+// Render() for settings where UsesPixelAuto holds.
+RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options);
+
+}  // namespace adaptrace

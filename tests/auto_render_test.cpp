@@ -1,0 +1,222 @@
+// `auto` in the pixel domain, rendered: determinism across threads and tiles, where the
+// passes stop, the gates, the error layer, the error it reaches against a converged
+// reference, and the validation of its settings.
+
+#include <adaptrace/render/motion_footprint.h>
+#include <adaptrace/render/renderer.h>
+#include <adaptrace/report/metrics.h>
+#include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/scene_file.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "test_support.h"
+
+namespace adaptrace {
+namespace {
+
+using testing::ErrorOf;
+using testing::SameBits;
+
+SceneDescription Small(const std::string& builtin, int width, int height) {
+  SceneDescription scene = MakeBuiltinScene(builtin);
+  scene.image = {width, height};
+  scene.render = {};
+  return scene;
+}
+
+RenderResult RenderAuto(const Scene& scene, float target, int max_rays, int threads = 2,
+                        int tile = 16, Effect effect = Effect::kAa) {
+  RenderOptions options;
+  options.settings = scene.description().render;
+  options.settings[effect] = {Method::kAuto, max_rays};
+  options.settings.target_error = target;
+  options.seed = 7;
+  options.threads = threads;
+  options.tile_size = tile;
+  return Render(scene, options);
+}
+
+bool SameErrorLayer(const Film& a, const Film& b) {
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const float ea = a.error_estimate(x, y), eb = b.error_estimate(x, y);
+      if (std::memcmp(&ea, &eb, sizeof(float)) != 0) return false;
+    }
+  return true;
+}
+
+TEST(AutoRender, BitIdenticalForOneAndTwoThreadsAndAnyTileSize) {
+  const Scene scene(Small("default", 64, 48));
+  const RenderResult one = RenderAuto(scene, 1e-4f, 128, 1, 8);
+  const RenderResult two = RenderAuto(scene, 1e-4f, 128, 2, 16);
+  const RenderResult odd = RenderAuto(scene, 1e-4f, 128, 2, 5);
+  EXPECT_TRUE(SameBits(one.film, two.film));
+  EXPECT_TRUE(SameBits(one.film, odd.film));
+  EXPECT_TRUE(SameErrorLayer(one.film, two.film));
+  EXPECT_EQ(one.rays().total(), two.rays().total());
+  EXPECT_EQ(one.rays().total(), odd.rays().total());
+}
+
+TEST(AutoRender, CountsArePowersOfTwoFromTheMinimumToTheMaximum) {
+  const Scene scene(Small("default", 48, 36));
+  const RenderResult r = RenderAuto(scene, 1e-4f, 128);
+  uint64_t camera = 0;
+  int refined = 0;
+  for (int y = 0; y < 36; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const uint32_t n = r.film.rays(x, y).camera;
+      camera += n;
+      EXPECT_TRUE(n == 16 || n == 32 || n == 64 || n == 128) << x << "," << y << ": " << n;
+      EXPECT_EQ(r.film.effect(Effect::kAa, x, y).rays, n);
+      EXPECT_EQ(r.film.effect(Effect::kAa, x, y).refined, n > 16 ? 1u : 0u);
+      refined += n > 16;
+    }
+  EXPECT_EQ(camera, r.rays().camera);
+  EXPECT_EQ(r.counts.effect(Effect::kAa).points, 48u * 36u);
+  EXPECT_GT(refined, 0);
+  EXPECT_LT(refined, 48 * 36);  // some pixels are done at the minimum
+  EXPECT_FALSE(r.cancelled);
+}
+
+TEST(AutoRender, SmallerTargetsSpendMoreAndLayerStaysAtOrBelowTheTargetWhereItStopped) {
+  const Scene scene(Small("default", 48, 36));
+  const RenderResult coarse = RenderAuto(scene, 1e-3f, 256);
+  const RenderResult fine = RenderAuto(scene, 1e-5f, 256);
+  EXPECT_GT(fine.rays().camera, coarse.rays().camera);
+  for (int y = 0; y < 36; ++y)
+    for (int x = 0; x < 48; ++x) {
+      EXPECT_GE(fine.film.rays(x, y).camera, coarse.film.rays(x, y).camera);
+      // A pixel below the maximum stopped because its estimate met the target, or a
+      // neighbour's dilation took it further (which only lowers the estimate... usually:
+      // the rule is on the estimate at the stop only).
+      if (coarse.film.rays(x, y).camera < 256) {
+        EXPECT_LE(coarse.film.error_estimate(x, y), 1e-3f) << x << "," << y;
+      }
+    }
+  EXPECT_GT(fine.film.MeanErrorEstimate(), 0.0);
+  EXPECT_LT(fine.film.MeanErrorEstimate(), coarse.film.MeanErrorEstimate());
+}
+
+TEST(AutoRender, EmptyViewStopsEverywhereAtTheMinimum) {
+  SceneDescription description = Small("default", 16, 12);
+  description.camera.target = description.camera.eye + Vec3(0, 1, 0);  // the sky
+  description.camera.up = {0, 0, 1};
+  const Scene scene(description);
+  const RenderResult r = RenderAuto(scene, 1e-6f, 256);
+  EXPECT_EQ(r.rays().camera, 16u * 16u * 12u);
+}
+
+TEST(AutoRender, SurfaceGateRaisesEdgePixelsToTheGatedFloorOnly) {
+  // With a target every estimate meets, only the gates ask for more: edge pixels (and their
+  // neighbours, by dilation) go to 64 samples, the rest stop at 16.
+  const Scene scene(Small("default", 48, 36));
+  const RenderResult r = RenderAuto(scene, 1e6f, 256);
+  int at_floor = 0, at_minimum = 0;
+  for (int y = 0; y < 36; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const uint32_t n = r.film.rays(x, y).camera;
+      EXPECT_TRUE(n == 16 || n == 32 || n == 64) << n;
+      at_floor += n == 64, at_minimum += n == 16;
+    }
+  EXPECT_GT(at_floor, 0);
+  EXPECT_GT(at_minimum, 0);
+}
+
+TEST(AutoRender, MotionFootprintCoversTheMovingSphereAndNothingFar) {
+  SceneDescription description = MakeBuiltinScene("fast");
+  description.image = {80, 60};
+  const std::vector<uint8_t> mask = MovingObjectFootprint(description, 80, 60);
+  size_t covered = 0;
+  for (uint8_t m : mask) covered += m;
+  EXPECT_GT(covered, 0u);
+  EXPECT_LT(covered, mask.size() / 2);
+  // Every pixel whose centre ray hits the sphere at some time is inside the footprint.
+  const Scene scene(description);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x)
+      for (float t : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
+        CameraSample sample;
+        sample.film = {x + 0.5f, y + 0.5f};
+        sample.time = t;
+        SurfaceHit hit;
+        if (scene.accelerator().Intersect(scene.camera().GenerateRay(sample), &hit) &&
+            hit.material == description.spheres.back().material) {
+          EXPECT_TRUE(mask[static_cast<size_t>(y) * 80 + x]) << x << "," << y << " t " << t;
+        }
+      }
+}
+
+TEST(AutoRender, MotionAutoGivesTheFootprintTheGatedFloor) {
+  SceneDescription description = MakeBuiltinScene("fast");
+  description.image = {80, 60};
+  description.render = {};
+  const Scene scene(description);
+  const RenderResult r = RenderAuto(scene, 1e6f, 256, 2, 16, Effect::kMotion);
+  const std::vector<uint8_t> mask = MovingObjectFootprint(description, 80, 60);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x)
+      if (mask[static_cast<size_t>(y) * 80 + x]) {
+        EXPECT_GE(r.film.rays(x, y).camera, 64u) << x << "," << y;
+      }
+  EXPECT_TRUE(r.film.tracks(Effect::kMotion));
+  EXPECT_FALSE(r.film.tracks(Effect::kAa));
+}
+
+TEST(AutoRender, AchievedErrorTracksTheTarget) {
+  // The default scene against a converged reference (stratified 1024): the image's relMSE
+  // within 0.5x-2x of... see docs/benchmarks.md for the measured ratios.
+  const Scene scene(Small("default", 48, 36));
+  RenderOptions reference_options;
+  reference_options.settings.aa = {Method::kStratified, 1024};
+  reference_options.seed = 99;
+  const Image reference = Render(scene, reference_options).film.ToImage();
+  for (float target : {1e-3f, 1e-4f}) {
+    const RenderResult r = RenderAuto(scene, target, 1024);
+    const double achieved = RelativeMse(r.film.ToImage(), reference);
+    const double estimated = r.film.MeanErrorEstimate();
+    RecordProperty(fmt::format("target {}", target), fmt::format("{} {}", achieved, estimated));
+    std::printf("target %g achieved %g estimated %g\n", target, achieved, estimated);
+    EXPECT_LE(achieved, 2.0 * target) << target;
+  }
+}
+
+TEST(AutoSettings, TargetErrorAndAutoAreValidatedWithLocations) {
+  EXPECT_NE(ErrorOf([] {
+              ParseSceneText(R"({"render": {"target_error": -1}})", "scene.json", ".");
+            }).find("scene.json:1:29: error: render \"target_error\" must be > 0, got -1"),
+            std::string::npos)
+      << ErrorOf([] { ParseSceneText(R"({"render": {"target_error": -1}})", "scene.json", "."); });
+  const std::string shadows = ErrorOf(
+      [] { ParseSceneText(R"({"render": {"shadows": {"method": "auto"}}})", "scene.json", "."); });
+  EXPECT_NE(shadows.find("scene.json:1:35"), std::string::npos) << shadows;
+  EXPECT_NE(shadows.find("unknown shadows method \"auto\""), std::string::npos) << shadows;
+  EXPECT_NE(shadows.find("aa, motion and dof"), std::string::npos) << shadows;
+  const std::string mixed = ErrorOf([] {
+    ParseSceneText(R"({"render": {"aa": {"method": "auto"}, "motion": {"method": "adaptive"}}})",
+                   "scene.json", ".");
+  });
+  EXPECT_NE(mixed.find("scene.json:1:"), std::string::npos) << mixed;
+  EXPECT_NE(mixed.find("cannot be combined with auto"), std::string::npos) << mixed;
+  RenderSettings settings;
+  settings.aa.method = Method::kAuto;
+  settings.motion.method = Method::kAuto;
+  settings.dof.method = Method::kAuto;
+  EXPECT_EQ(ErrorOf([&] { ValidateRenderSettings(settings, "here"); }), "(no error)");
+  settings.target_error = 0;
+  EXPECT_NE(ErrorOf([&] { ValidateRenderSettings(settings, "here"); }).find("target error"),
+            std::string::npos);
+}
+
+TEST(AutoSettings, TargetErrorRoundTripsThroughSceneFiles) {
+  SceneDescription scene = MakeBuiltinScene("default");
+  scene.render.target_error = 3e-5f;
+  scene.render.aa.method = Method::kAuto;
+  const SceneDescription back = ParseSceneText(SceneToJson(scene), "x.json", ".");
+  EXPECT_EQ(back.render.target_error, 3e-5f);
+  EXPECT_EQ(back.render.aa.method, Method::kAuto);
+}
+
+}  // namespace
+}  // namespace adaptrace
