@@ -164,21 +164,55 @@ TEST(AutoRender, MotionAutoGivesTheFootprintTheGatedFloor) {
   EXPECT_FALSE(r.film.tracks(Effect::kAa));
 }
 
-TEST(AutoRender, AchievedErrorTracksTheTarget) {
-  // The default scene against a converged reference (stratified 1024): the image's relMSE
-  // within 0.5x-2x of... see docs/benchmarks.md for the measured ratios.
-  const Scene scene(Small("default", 48, 36));
+// Over the pixels whose count the statistics decided (past the forced minimum and the gated
+// floor, below the maximum): their mean relMSE against `reference`, their mean estimated
+// relMSE, and how many there are.
+struct StoppedPixels {
+  double achieved = 0, estimated = 0;
+  int pixels = 0;
+};
+StoppedPixels StoppedPixelsError(const Film& film, const Image& reference, int max) {
+  double sum = 0, estimated = 0;
+  int pixels = 0;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) {
+      const uint32_t n = film.rays(x, y).camera;
+      if (n <= 64 || n >= static_cast<uint32_t>(max)) continue;
+      const Rgb d = film.colour(x, y) - reference.at(x, y), r = reference.at(x, y);
+      sum += (d.x * d.x / (r.x * r.x + 0.01) + d.y * d.y / (r.y * r.y + 0.01) +
+              d.z * d.z / (r.z * r.z + 0.01)) /
+             3;
+      estimated += film.error_estimate(x, y);
+      ++pixels;
+    }
+  if (pixels == 0) return {};
+  return {sum / pixels, estimated / pixels, pixels};
+}
+
+TEST(AutoRender, EstimateOfStoppedPixelsTracksTheirErrorAndStaysBelowTheTarget) {
+  // Independent samples (for which the blocked estimate is unbiased) and one soft-shadow
+  // ray per camera sample, so that pixels are noisy; a reference of 8192 camera samples.
+  // Over the pixels the statistics stopped, the error reached is within 0.5x-2x of what
+  // their estimates said, and below the target: each stopped with an estimate at most the
+  // target, and neighbour dilation takes many further (measured: 0.1x-0.25x the target).
+  SceneDescription description = Small("default", 24, 18);
+  description.render.sampler = SampleSequence::kIndependent;
+  description.render.shadows = {Method::kUniform, 1};
+  const Scene scene(description);
   RenderOptions reference_options;
-  reference_options.settings.aa = {Method::kStratified, 1024};
+  reference_options.settings = description.render;
+  reference_options.settings.aa = {Method::kUniform, 8192};
   reference_options.seed = 99;
   const Image reference = Render(scene, reference_options).film.ToImage();
   for (float target : {1e-3f, 1e-4f}) {
-    const RenderResult r = RenderAuto(scene, target, 1024);
-    const double achieved = RelativeMse(r.film.ToImage(), reference);
-    const double estimated = r.film.MeanErrorEstimate();
-    RecordProperty(fmt::format("target {}", target), fmt::format("{} {}", achieved, estimated));
-    std::printf("target %g achieved %g estimated %g\n", target, achieved, estimated);
-    EXPECT_LE(achieved, 2.0 * target) << target;
+    const RenderResult r = RenderAuto(scene, target, 4096);
+    const StoppedPixels s = StoppedPixelsError(r.film, reference, 4096);
+    std::printf("target %g: %d pixels stopped by the statistics, relMSE %g, estimated %g\n", target,
+                s.pixels, s.achieved, s.estimated);
+    ASSERT_GT(s.pixels, 20) << target;
+    EXPECT_GE(s.achieved, 0.5 * s.estimated) << target;
+    EXPECT_LE(s.achieved, 2.0 * s.estimated) << target;
+    EXPECT_LE(s.achieved, target) << target;
   }
 }
 
@@ -207,6 +241,29 @@ TEST(AutoSettings, TargetErrorAndAutoAreValidatedWithLocations) {
   settings.target_error = 0;
   EXPECT_NE(ErrorOf([&] { ValidateRenderSettings(settings, "here"); }).find("target error"),
             std::string::npos);
+}
+
+TEST(AutoSettings, CommandLineRefusesBadTargetsAndAutoWhereThereIsNone) {
+  const auto folder = testing::FreshFolder("auto_cli");
+  const auto negative = testing::RunCli(
+      "render builtin:default --width 8 --height 6 --aa auto --target-error -1 -q -o ''", folder);
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_NE(negative.err.find("--target-error -1: target error must be a finite number > 0"),
+            std::string::npos)
+      << negative.err;
+  const auto shadows = testing::RunCli(
+      "render builtin:default --width 8 --height 6 --shadows auto -q -o ''", folder);
+  EXPECT_NE(shadows.exit_code, 0);
+  EXPECT_NE(shadows.err.find("--shadows"), std::string::npos) << shadows.err;
+  const auto ok = testing::RunCli(
+      "render builtin:default --width 8 --height 6 --aa auto --motion auto --dof auto "
+      "--target-error 1e-3 -q -o '' --stats '" +
+          (folder / "stats.json").string() + "'",
+      folder);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const std::string stats = testing::ReadText(folder / "stats.json");
+  EXPECT_NE(stats.find("\"estimated_relmse\""), std::string::npos) << stats;
+  EXPECT_NE(stats.find("\"target_error\": 0.001"), std::string::npos) << stats;
 }
 
 TEST(AutoSettings, TargetErrorRoundTripsThroughSceneFiles) {
