@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <tuple>
 
 #include "test_support.h"
 
@@ -273,6 +274,55 @@ TEST(AutoSettings, TargetErrorRoundTripsThroughSceneFiles) {
   const SceneDescription back = ParseSceneText(SceneToJson(scene), "x.json", ".");
   EXPECT_EQ(back.render.target_error, 3e-5f);
   EXPECT_EQ(back.render.aa.method, Method::kAuto);
+}
+
+}  // namespace
+}  // namespace adaptrace
+
+namespace adaptrace {
+namespace {
+
+// How much of a feature a render keeps: the least-squares amplitude of (reference -
+// featureless) in (render - featureless), over all pixels and channels (1 = all of it).
+double FeatureKept(const Film& render, const Film& reference, const Film& featureless) {
+  double along = 0, norm = 0;
+  for (int y = 0; y < render.height(); ++y)
+    for (int x = 0; x < render.width(); ++x) {
+      const Rgb f = reference.colour(x, y) - featureless.colour(x, y);
+      const Rgb g = render.colour(x, y) - featureless.colour(x, y);
+      along += Dot(f, g), norm += Dot(f, f);
+    }
+  return along / norm;
+}
+
+// On the hard cases of the pixel domain (sub-pixel grating: aa; a small fast ball: motion),
+// auto keeps the feature where the paper's method loses part of it.
+TEST(AutoRender, KeepsTheFeatureOfTheHardCases) {
+  for (const auto& [name, effect, uniform] :
+       {std::tuple{"grating", Effect::kAa, Method::kStratified},
+        std::tuple{"fast", Effect::kMotion, Method::kJittered}}) {
+    SceneDescription with = MakeBuiltinScene(name),
+                     without = MakeBuiltinScene(std::string(name) + "-featureless");
+    with.image = without.image = {64, 48};
+    RenderOptions options;
+    options.threads = 2;
+    options.settings = with.render;
+    options.settings[effect] = {uniform, 256};
+    const Scene scene(with), twin(without);
+    const RenderResult reference = Render(scene, options), featureless = Render(twin, options);
+    options.settings = with.render;  // the paper's method, as the scene has it
+    const RenderResult paper = Render(scene, options);
+    options.settings[effect] = {Method::kAuto, 256};
+    const RenderResult automatic = Render(scene, options);
+    const double kept = FeatureKept(automatic.film, reference.film, featureless.film);
+    const double paper_kept = FeatureKept(paper.film, reference.film, featureless.film);
+    std::printf("%s: auto keeps %.4f of the feature (%llu camera rays), %s %.4f (%llu)\n", name,
+                kept, static_cast<unsigned long long>(automatic.rays().camera),
+                std::string(MethodName(effect, with.render[effect].method)).c_str(), paper_kept,
+                static_cast<unsigned long long>(paper.rays().camera));
+    EXPECT_GE(kept, 0.98) << name;
+    EXPECT_LE(kept, 1.02) << name;
+  }
 }
 
 }  // namespace
