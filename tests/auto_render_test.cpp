@@ -60,6 +60,29 @@ TEST(AutoRender, BitIdenticalForOneAndTwoThreadsAndAnyTileSize) {
   EXPECT_EQ(one.rays().total(), odd.rays().total());
 }
 
+TEST(AutoRender, CameraEffectsTogetherAreBitIdenticalForAnyThreadsAndTiles) {
+  // aa, motion and dof auto at once: one estimate over position, time and lens.
+  SceneDescription description = Small("default", 40, 30);
+  description.camera.aperture_radius = 0.1f;
+  const Scene scene(description);
+  RenderOptions options;
+  for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+    options.settings[e] = {Method::kAuto, 64};
+  options.settings.target_error = 1e-4f;
+  options.seed = 3;
+  options.threads = 1;
+  options.tile_size = 8;
+  const RenderResult one = Render(scene, options);
+  options.threads = 2;
+  options.tile_size = 16;
+  const RenderResult two = Render(scene, options);
+  EXPECT_TRUE(SameBits(one.film, two.film));
+  EXPECT_TRUE(SameErrorLayer(one.film, two.film));
+  EXPECT_EQ(one.rays().total(), two.rays().total());
+  for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
+    EXPECT_EQ(one.counts.effect(e).rays, one.rays().camera) << EffectName(e);
+}
+
 TEST(AutoRender, CountsArePowersOfTwoFromTheMinimumToTheMaximum) {
   const Scene scene(Small("default", 48, 36));
   const RenderResult r = RenderAuto(scene, 1e-4f, 128);
