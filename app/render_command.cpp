@@ -56,6 +56,7 @@ struct RenderArguments {
   std::optional<std::string> sampler;
   std::optional<std::string> light_sampling;
   std::optional<std::string> glossy_mis;
+  std::optional<float> target_error;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -71,6 +72,10 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
   if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
   if (args.light_sampling) settings.light_sampling = *ParseLightSampling(*args.light_sampling);
   if (args.glossy_mis) settings.glossy_mis = *args.glossy_mis == "on";
+  if (args.target_error) {
+    ValidateTargetError(*args.target_error, fmt::format("--target-error {}", *args.target_error));
+    settings.target_error = *args.target_error;
+  }
   ValidateRenderSettings(settings, "command line");
 }
 
@@ -107,6 +112,12 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                    "multiple importance sampling (half the rays each); off: the lobe alone; "
                    "overrides the scene's render.glossy_mis")
       ->check(CLI::IsMember({"on", "off"}));
+  render
+      ->add_option("--target-error", args.target_error,
+                   fmt::format("auto methods: the relMSE of each pixel's mean to sample to "
+                               "(default {:g}); overrides the scene's render.target_error",
+                               kDefaultTargetError))
+      ->type_name("RELMSE");
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];
@@ -147,7 +158,7 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
 void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
 
 // Warnings about settings that run but waste the time they take.
-void WarnAboutSettings(const SceneDescription& description) {
+void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
   const EffectSettings& dof = description.render.dof;
   if (dof.method != Method::kBaseline && description.camera.aperture_radius == 0)
     Warn(fmt::format(
@@ -155,6 +166,9 @@ void WarnAboutSettings(const SceneDescription& description) {
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
         "e.g. 0.05) or use --dof none",
         MethodName(Effect::kDof, dof.method), description.name, dof.rays));
+  if (args.target_error && !UsesPixelAuto(description.render))
+    Warn(fmt::format("--target-error {} with no auto method: only aa, motion and dof auto use it",
+                     *args.target_error));
 }
 
 std::vector<OutputFile> Outputs(const RenderArguments& args,
@@ -173,11 +187,14 @@ std::vector<std::string> WriteHeatmaps(const std::vector<HeatmapFile>& files, He
   std::vector<std::string> written;
   for (const HeatmapFile& file : files) {
     const ReadableHeatmap map =
-        file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
-                    : ReadableCombinedHeatmap(result.film, options.settings, scale);
+        file.error    ? ReadableErrorHeatmap(result.film)
+        : file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
+                      : ReadableCombinedHeatmap(result.film, options.settings, scale);
     WritePng(file.path, map.image);
     written.push_back(fmt::format("{} ({} {})", file.path, map.range.Describe(),
-                                  file.effect ? "rays per point" : "rays per pixel"));
+                                  file.error    ? "digits, -log10 of the estimated relMSE"
+                                  : file.effect ? "rays per point"
+                                                : "rays per pixel"));
   }
   return written;
 }
@@ -228,7 +245,7 @@ void RunRender(const RenderArguments& args) {
   const std::vector<OutputFile> outputs = Outputs(args, heatmap_files);
   CheckDistinctOutputs(outputs);
   for (const OutputFile& output : outputs) CheckWritable(output.path);
-  WarnAboutSettings(description);
+  WarnAboutSettings(args, description);
   const int threads = ThreadsToUse(args.threads);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
@@ -297,6 +314,7 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
       "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
       "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
+      "  adaptrace render --aa auto --target-error 1e-4    sample each pixel to relMSE 1e-4\n"
       "  adaptrace render mesh-scene.json --frame          camera moved to see the whole scene\n"
       "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();

@@ -112,6 +112,7 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   effects.push_back("sampler");
   effects.push_back("light_sampling");
   effects.push_back("glossy_mis");
+  effects.push_back("target_error");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
   if (const LocatedValue* sampler = object.Optional("sampler")) {
@@ -136,6 +137,9 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   }
   if (const LocatedValue* mis = object.Optional("glossy_mis"))
     render.glossy_mis = ExpectBoolean(*mis, "render \"glossy_mis\"");
+  if (const LocatedValue* target = object.Optional("target_error")) {
+    render.target_error = ReadPositiveFloat(*target, "render \"target_error\"");
+  }
   for (Effect effect : kAllEffects) {
     if (const LocatedValue* settings = object.Optional(EffectName(effect))) {
       ReadEffect(*settings, effect, render[effect]);
