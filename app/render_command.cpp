@@ -11,15 +11,16 @@
 #include <adaptrace/util/errors.h>
 #include <adaptrace/util/image_io.h>
 #include <adaptrace/util/memory_budget.h>
+#include <adaptrace/util/progress.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <array>
-#include <charconv>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
+#include "common_options.h"
 #include "interrupts.h"
 #include "render_outputs.h"
 
@@ -46,7 +47,7 @@ struct RenderArguments {
   std::string heatmap_scale = "auto";
   std::optional<int> width, height;
   int threads = 0;
-  std::string seed = "0";  // parsed here: CLI11 would wrap -1 and 2^64 silently
+  std::string seed;  // parsed by ParseSeed
   std::string memory_limit;
   int tile_size = 16;
   bool quiet = false;
@@ -55,6 +56,7 @@ struct RenderArguments {
   std::optional<std::string> sampler;
   std::optional<std::string> light_sampling;
   std::optional<std::string> glossy_mis;
+  std::optional<float> target_error;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -70,6 +72,10 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
   if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
   if (args.light_sampling) settings.light_sampling = *ParseLightSampling(*args.light_sampling);
   if (args.glossy_mis) settings.glossy_mis = *args.glossy_mis == "on";
+  if (args.target_error) {
+    ValidateTargetError(*args.target_error, fmt::format("--target-error {}", *args.target_error));
+    settings.target_error = *args.target_error;
+  }
   ValidateRenderSettings(settings, "command line");
 }
 
@@ -106,6 +112,12 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                    "multiple importance sampling (half the rays each); off: the lobe alone; "
                    "overrides the scene's render.glossy_mis")
       ->check(CLI::IsMember({"on", "off"}));
+  render
+      ->add_option("--target-error", args.target_error,
+                   fmt::format("auto methods: the relMSE of each pixel's mean to sample to "
+                               "(default {:g}); overrides the scene's render.target_error",
+                               kDefaultTargetError))
+      ->type_name("RELMSE");
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];
@@ -143,26 +155,6 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   }
 }
 
-uint64_t ParseSeed(const std::string& text) {
-  uint64_t seed = 0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), seed);
-  if (text.empty() || error != std::errc() || end != text.data() + text.size())
-    throw InputError(fmt::format(
-        "--seed {}: expected a whole number from 0 to 18446744073709551615 (2^64 - 1)", text));
-  return seed;
-}
-
-// --width and --height are blamed on themselves, not on the scene they override.
-void CheckSizeFlag(const char* flag, const std::optional<int>& value) {
-  if (!value) return;
-  if (*value <= 0)
-    throw InputError(
-        fmt::format("{} {}: the image size must be positive (at least 1 pixel)", flag, *value));
-  if (*value > kMaxImageSide)
-    throw InputError(fmt::format("{} {}: the image size is too large (at most {} per side)", flag,
-                                 *value, kMaxImageSide));
-}
-
 void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
 
 // Warnings about settings that run but waste the time they take.
@@ -174,10 +166,9 @@ void WarnAboutSettings(const RenderArguments& args, const SceneDescription& desc
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
         "e.g. 0.05) or use --dof none",
         MethodName(Effect::kDof, dof.method), description.name, dof.rays));
-  const int granted = GrantedThreads(args.threads);
-  if (args.threads > granted)
-    Warn(fmt::format("--threads {} asked, {} granted ({} cores)", args.threads, granted,
-                     AvailableThreads()));
+  if (args.target_error && !UsesPixelAuto(description.render))
+    Warn(fmt::format("--target-error {} with no auto method: only aa, motion and dof auto use it",
+                     *args.target_error));
 }
 
 std::vector<OutputFile> Outputs(const RenderArguments& args,
@@ -196,11 +187,14 @@ std::vector<std::string> WriteHeatmaps(const std::vector<HeatmapFile>& files, He
   std::vector<std::string> written;
   for (const HeatmapFile& file : files) {
     const ReadableHeatmap map =
-        file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
-                    : ReadableCombinedHeatmap(result.film, options.settings, scale);
+        file.error    ? ReadableErrorHeatmap(result.film)
+        : file.effect ? ReadableEffectHeatmap(result.film, *file.effect, scale, file.overlay)
+                      : ReadableCombinedHeatmap(result.film, options.settings, scale);
     WritePng(file.path, map.image);
     written.push_back(fmt::format("{} ({} {})", file.path, map.range.Describe(),
-                                  file.effect ? "rays per point" : "rays per pixel"));
+                                  file.error    ? "digits, -log10 of the estimated relMSE"
+                                  : file.effect ? "rays per point"
+                                                : "rays per pixel"));
   }
   return written;
 }
@@ -219,7 +213,11 @@ void RunRender(const RenderArguments& args) {
   CheckSizeFlag("--height", args.height);
   const HeatmapScale heatmap_scale = *ParseHeatmapScale(args.heatmap_scale);  // CLI11 checked it
 
-  SceneDescription description = LoadSceneSource(args.scene);
+  SceneDescription description = [&] {
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
+    return LoadSceneSource(args.scene);
+  }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   ApplyEffectFlags(args, description.render);
@@ -248,13 +246,18 @@ void RunRender(const RenderArguments& args) {
   CheckDistinctOutputs(outputs);
   for (const OutputFile& output : outputs) CheckWritable(output.path);
   WarnAboutSettings(args, description);
+  const int threads = ThreadsToUse(args.threads);
 
   const std::atomic<bool>& interrupted = InstallInterruptHandlers();
-  const Scene scene(std::move(description));
+  const Scene scene = [&] {  // the acceleration structure: seconds for a big mesh
+    const LoadingGuard loading;
+    const StatusLine status("adaptrace: building the acceleration structure", !args.quiet);
+    return Scene(std::move(description));
+  }();
   if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
   RenderOptions options;
   options.settings = scene.description().render;
-  options.threads = args.threads;
+  options.threads = threads;
   options.seed = seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
@@ -311,6 +314,7 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render --aa stratified --aa-rays 16 --shadows uniform --shadow-rays 64\n"
       "  adaptrace render --aa tum --aa-eps 0.05 --shadows tpm --shadow-rays 256\n"
       "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
+      "  adaptrace render --aa auto --target-error 1e-4    sample each pixel to relMSE 1e-4\n"
       "  adaptrace render mesh-scene.json --frame          camera moved to see the whole scene\n"
       "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();
@@ -322,9 +326,7 @@ Command AddRenderCommand(CLI::App& app) {
   render->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  render->add_option("--seed", args->seed, "Random seed, 0 to 2^64 - 1: same seed, same image")
-      ->type_name("UINT64")
-      ->capture_default_str();
+  AddSeedOption(render, args->seed, "Random seed (same seed, same image)");
   render
       ->add_option("--memory-limit", args->memory_limit,
                    "Memory budget, e.g. 8G (default: half of MemAvailable, or "
