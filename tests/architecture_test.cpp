@@ -3,6 +3,7 @@
 //   adaptive/  the refinement rules: no Embree, no render/, no accel/
 //   Embree     seen only by accel/accelerator.cpp (and bench/ray_recorder.cpp, which wraps
 //              Embree's query functions for the benchmarks' ray log)
+//   SIMD       intrinsics only in packets/simd_lanes.h
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,24 +25,41 @@ struct Include {
   std::string target;  // what is between the <> or ""
 };
 
-// Every #include of every C++ file under root/folder.
-std::vector<Include> IncludesUnder(const std::string& folder) {
+struct Line {
+  std::string file;  // relative to the root
+  int number;
+  std::string text;
+};
+
+// Every line of every C++ file under root/folder.
+std::vector<Line> LinesUnder(const std::string& folder) {
   const fs::path root = SourceRoot();
-  std::vector<Include> includes;
-  const std::regex include(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
+  std::vector<Line> lines;
   for (const auto& entry : fs::recursive_directory_iterator(root / folder)) {
     const std::string extension = entry.path().extension().string();
     if (!entry.is_regular_file() || (extension != ".h" && extension != ".cpp")) continue;
     std::ifstream in(entry.path());
+    const std::string file = fs::relative(entry.path(), root).generic_string();
     std::string text;
-    for (int line = 1; std::getline(in, text); ++line) {
-      std::smatch match;
-      if (std::regex_search(text, match, include))
-        includes.push_back({fs::relative(entry.path(), root).generic_string(), line, match[1]});
-    }
+    for (int number = 1; std::getline(in, text); ++number) lines.push_back({file, number, text});
+  }
+  return lines;
+}
+
+// Every #include of every C++ file under root/folder.
+std::vector<Include> IncludesUnder(const std::string& folder) {
+  std::vector<Include> includes;
+  const std::regex include(R"(^\s*#\s*include\s*[<"]([^>"]+)[>"])");
+  for (const Line& line : LinesUnder(folder)) {
+    std::smatch match;
+    if (std::regex_search(line.text, match, include))
+      includes.push_back({line.file, line.number, match[1]});
   }
   return includes;
 }
+
+// The folders of C++ code in the repository.
+const char* const kCodeFolders[] = {"src", "app", "bench", "tests", "fuzz"};
 
 bool StartsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -83,7 +101,7 @@ TEST(Architecture, AdaptiveKnowsNoPhysicsAndNoEmbree) {
 
 TEST(Architecture, OnlyTheAcceleratorSeesEmbree) {
   std::vector<std::string> found;
-  for (const std::string folder : {"src", "app", "bench", "tests", "fuzz"}) {
+  for (const std::string folder : kCodeFolders) {
     if (!fs::exists(SourceRoot() / folder)) continue;
     for (const Include& i : IncludesUnder(folder)) {
       if (!StartsWith(i.target, "embree3/")) continue;
@@ -92,6 +110,33 @@ TEST(Architecture, OnlyTheAcceleratorSeesEmbree) {
       found.push_back(i.file + ":" + std::to_string(i.line) + " includes <" + i.target + ">");
     }
   }
+  EXPECT_TRUE(found.empty()) << Joined(found);
+}
+
+// SIMD intrinsics (their headers, the _mm* functions, the __m128/__m256/__m512 types) only
+// in packets/simd_lanes.h, whose lane types the packet code uses; <x86intrin.h> only for the
+// time-stamp counter of util/effect_timer.h.
+TEST(Architecture, SimdIntrinsicsOnlyInSimdLanes) {
+  const std::string lanes = "src/adaptrace/packets/simd_lanes.h";
+  const std::regex intrinsic(R"(\b(_mm\d*_\w+|__m(128|256|512)\w*)|<\w*mmintrin\.h>)");
+  const std::regex x86intrin(R"(<x86intrin\.h>)");
+  std::vector<std::string> found;
+  int in_lanes = 0;
+  for (const std::string folder : kCodeFolders) {
+    if (!fs::exists(SourceRoot() / folder)) continue;
+    for (const Line& line : LinesUnder(folder)) {
+      if (line.file == "tests/architecture_test.cpp") continue;  // the patterns above
+      const bool simd = std::regex_search(line.text, intrinsic);
+      if (line.file == lanes) {
+        in_lanes += simd ? 1 : 0;
+        continue;
+      }
+      if (simd || (std::regex_search(line.text, x86intrin) &&
+                   line.file != "src/adaptrace/util/effect_timer.h"))
+        found.push_back(line.file + ":" + std::to_string(line.number) + ": " + line.text);
+    }
+  }
+  EXPECT_GT(in_lanes, 0) << "the pattern finds no intrinsics in " << lanes;
   EXPECT_TRUE(found.empty()) << Joined(found);
 }
 

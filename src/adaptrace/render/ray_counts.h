@@ -6,12 +6,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace adaptrace {
 
@@ -76,70 +73,36 @@ using RayCounts = BasicRayCounts<uint64_t>;
 using PixelCounts = BasicSampleCounts<uint32_t>;   // one pixel
 using RenderCounts = BasicSampleCounts<uint64_t>;  // a whole render
 
-// The sum of a few pixels' counts (a camera packet's), the same as adding them with +=, but
-// kept in SSE registers: summed field by field, the 25 running totals lived on the stack and
-// their read-modify-writes queued behind the film's stores (about a tenth of a one-ray
-// render). Few pixels only: the sums are 32-bit like the pixels'.
+// The sum of a few pixels' counts (a camera packet's), the same as adding them with +=.
+// Plain code for the compiler's vectoriser: a pixel's counts are read as one array of 32-bit
+// fields, and every field is both summed and maximised, so an Add is a few vector adds and
+// maxima instead of 25 scalar read-modify-writes; Sum() takes the maxima where the counts
+// want a maximum (max_rays_per_point). Few pixels only: the sums are 32-bit like the pixels'.
 class PixelCountsSum {
  public:
   void Add(const PixelCounts& pixel) {
-#if defined(__SSE2__)
-    const auto chunk = [&](size_t offset) {
-      return _mm_loadu_si128(
-          reinterpret_cast<const __m128i*>(reinterpret_cast<const char*>(&pixel) + offset));
-    };
-    rays_ = _mm_add_epi32(rays_, chunk(offsetof(PixelCounts, rays)));
-    for (int e = 0; e < kEffectCount; ++e) {
-      const __m128i effect = chunk(kEffectsOffset + e * sizeof(BasicEffectCounts<uint32_t>));
-      effect_sums_[e] = _mm_add_epi32(effect_sums_[e], effect);
-      effect_maxima_[e] = MaxUnsigned(effect_maxima_[e], effect);
+    const Fields fields = std::bit_cast<Fields>(pixel);
+    for (size_t i = 0; i < kFields; ++i) {
+      sums_[i] += fields[i];
+      maxima_[i] = std::max(maxima_[i], fields[i]);
     }
-    nonfinite_ += pixel.nonfinite;
-#else
-    sum_ += pixel;
-#endif
   }
 
   PixelCounts Sum() const {
-#if defined(__SSE2__)
-    PixelCounts sum;
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(&sum.rays), rays_);
-    for (int e = 0; e < kEffectCount; ++e) {
-      alignas(16) uint32_t sums[4], maxima[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(sums), effect_sums_[e]);
-      _mm_store_si128(reinterpret_cast<__m128i*>(maxima), effect_maxima_[e]);
-      sum.effects[e] = {sums[0], sums[1], sums[2], maxima[3]};
-    }
-    sum.nonfinite = nonfinite_;
+    PixelCounts sum = std::bit_cast<PixelCounts>(sums_);
+    const PixelCounts maxima = std::bit_cast<PixelCounts>(maxima_);
+    for (int e = 0; e < kEffectCount; ++e)
+      sum.effects[e].max_rays_per_point = maxima.effects[e].max_rays_per_point;
     return sum;
-#else
-    return sum_;
-#endif
   }
 
  private:
-#if defined(__SSE2__)
-  // The loads above read the counts as 16-byte rows: {camera, shadow, reflection,
-  // refraction} and per effect {points, refined, rays, max_rays_per_point}.
-  static constexpr size_t kEffectsOffset = offsetof(PixelCounts, effects);
-  static_assert(sizeof(BasicRayCounts<uint32_t>) == 16 && offsetof(PixelCounts, rays) == 0);
-  static_assert(sizeof(BasicEffectCounts<uint32_t>) == 16 && kEffectsOffset == 16);
-  static_assert(offsetof(BasicEffectCounts<uint32_t>, max_rays_per_point) == 12);
+  static constexpr size_t kFields = sizeof(PixelCounts) / sizeof(uint32_t);
+  using Fields = std::array<uint32_t, kFields>;
+  static_assert(sizeof(Fields) == sizeof(PixelCounts), "PixelCounts is 32-bit fields only");
 
-  // Unsigned 32-bit maximum in SSE2 (which compares signed only): flip the sign bits.
-  static __m128i MaxUnsigned(__m128i a, __m128i b) {
-    const __m128i sign = _mm_set1_epi32(static_cast<int>(0x80000000u));
-    const __m128i a_greater = _mm_cmpgt_epi32(_mm_xor_si128(a, sign), _mm_xor_si128(b, sign));
-    return _mm_or_si128(_mm_and_si128(a_greater, a), _mm_andnot_si128(a_greater, b));
-  }
-
-  __m128i rays_ = _mm_setzero_si128();
-  __m128i effect_sums_[kEffectCount] = {};
-  __m128i effect_maxima_[kEffectCount] = {};
-  uint32_t nonfinite_ = 0;
-#else
-  PixelCounts sum_;
-#endif
+  Fields sums_{};
+  Fields maxima_{};
 };
 
 }  // namespace adaptrace
