@@ -344,7 +344,7 @@ TEST(AdaptiveGlossy, AtMostFourSamplesAreAllDrawnWithoutTheTest) {
 }
 
 // ----------------------------------------------------------------------------------------
-// SQM through its named entry point (the recursion itself: adaptive_methods_test.cpp).
+// SQM through its named entry point (the recursion itself: adaptive_refinement_test.cpp).
 
 struct SquareDomain {
   using Value = Rgb;

@@ -1,6 +1,6 @@
 // What the adaptive methods converge to on scenes whose answers are known in closed form:
 // the mean over many seeds of TUM, adaptive glossy, TPM and SQM against the exact answer
-// (FPM's counterpart: FpmVersusUniform in adaptive_methods_test.cpp).
+// (FPM's counterpart: FpmVersusUniform in adaptive_refinement_test.cpp).
 //
 //   - Where the method must take all its samples (eps = 0 and a test that always fires;
 //     SQM's full recursion), it is the uniform (or stratified) estimator: unbiased.
@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "test_scenes.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -16,16 +16,14 @@ namespace adaptrace {
 namespace {
 
 using testing::ErrorOf;
+using testing::kTestFileName;
+using testing::SceneError;
 
 std::string Repeat(std::string_view text, size_t times) {
   std::string out;
   out.reserve(text.size() * times);
   for (size_t i = 0; i < times; ++i) out += text;
   return out;
-}
-
-std::string SceneError(const std::string& text) {
-  return ErrorOf([&] { ParseSceneText(text, "limits.json", "."); });
 }
 
 constexpr size_t kMillion = 1000000;
@@ -65,8 +63,8 @@ TEST(JsonNesting, DeepNestingInsideAScenePointsAtTheLevelTooMany) {
   // Objects, then arrays: the document's own two levels count too.
   const std::string text = "{\"objects\": " + Repeat("[", kMillion);
   EXPECT_EQ(SceneError(text),
-            fmt::format("limits.json:1:{}: error: arrays and objects nested deeper than {} levels",
-                        13 + kMaxJsonNesting - 1, kMaxJsonNesting));
+            fmt::format("{}:1:{}: error: arrays and objects nested deeper than {} levels",
+                        kTestFileName, 13 + kMaxJsonNesting - 1, kMaxJsonNesting));
 }
 
 }  // namespace

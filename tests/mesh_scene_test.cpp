@@ -11,23 +11,14 @@
 #include <fstream>
 #include <string>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The message of the InputError ParseSceneText throws, or a failure when it throws none.
-std::string SceneError(const std::string& text, const fs::path& folder) {
-  try {
-    ParseSceneText(text, "scene.json", folder);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError for " << text;
-  return "";
-}
+using testing::SceneError;  // reads the text as test.json
 
 size_t Occurrences(const std::string& text, const std::string& part) {
   size_t count = 0;
@@ -45,7 +36,7 @@ TEST(MeshFileErrors, AMissingMeshIsNamedOnceWhereTheSceneAsksForIt) {
   const fs::path folder = testing::FreshFolder("mesh_scene_missing");
   const std::string message = SceneError(MeshScene("no-such-mesh.obj"), folder);
   EXPECT_EQ(message,
-            "scene.json:1:39: error: cannot load mesh \"no-such-mesh.obj\": mesh file does not "
+            "test.json:1:39: error: cannot load mesh \"no-such-mesh.obj\": mesh file does not "
             "exist");
   EXPECT_EQ(Occurrences(message, "no-such-mesh.obj"), 1u) << message;
 }
@@ -58,7 +49,7 @@ TEST(MeshFileErrors, ALineInTheMeshFileIsKept) {
                                          "element face 0\nend_header\n0\n";
   const std::string message = SceneError(MeshScene("lists.ply"), folder);
   EXPECT_EQ(message,
-            "scene.json:1:39: error: cannot load mesh \"lists.ply\": line 8: is not a valid PLY "
+            "test.json:1:39: error: cannot load mesh \"lists.ply\": line 8: is not a valid PLY "
             "file: an element \"vertex\" ends before its list");
   // Loaded on its own, the mesh file is the location.
   try {
@@ -80,7 +71,7 @@ TEST(MeshFileErrors, TheMemoryBudgetsRefusalNamesTheMeshOnce) {
   setenv("ADAPTRACE_MEMORY_LIMIT", "100", 1);
   const std::string message = SceneError(MeshScene("two.obj"), folder);
   unsetenv("ADAPTRACE_MEMORY_LIMIT");
-  EXPECT_EQ(message.rfind("scene.json:1:39: error: cannot load mesh \"two.obj\": not enough "
+  EXPECT_EQ(message.rfind("test.json:1:39: error: cannot load mesh \"two.obj\": not enough "
                           "memory: this needs about",
                           0),
             0u)

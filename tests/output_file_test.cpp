@@ -23,7 +23,6 @@
 #include <thread>
 #include <vector>
 
-#include "cli_support.h"
 #include "test_support.h"
 
 namespace adaptrace {

@@ -10,7 +10,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

@@ -21,7 +21,6 @@
 #include <string>
 #include <thread>
 
-#include "cli_support.h"
 #include "test_support.h"
 
 extern char** environ;

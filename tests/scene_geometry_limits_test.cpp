@@ -15,24 +15,16 @@
 namespace adaptrace {
 namespace {
 
-using testing::ErrorOf;
-
-std::string SceneError(const std::string& text) {
-  return ErrorOf([&] { ParseSceneText(text, "limits.json", "."); });
-}
+using testing::kTestFileName;
+using testing::MarkedText;
+using testing::RemoveMarker;
+using testing::SceneError;
 
 // `marked` is a scene with '@' right before the value the error must point at.
 void ExpectRefusedAt(std::string_view marked, const std::string& message) {
-  const size_t marker = marked.find('@');
-  ASSERT_NE(marker, std::string_view::npos) << marked;
-  int line = 1, column = 1;
-  for (size_t i = 0; i < marker; ++i) {
-    column = marked[i] == '\n' ? 1 : column + 1;
-    if (marked[i] == '\n') ++line;
-  }
-  const std::string text =
-      std::string(marked.substr(0, marker)) + std::string(marked.substr(marker + 1));
-  EXPECT_EQ(SceneError(text), fmt::format("limits.json:{}:{}: error: {}", line, column, message));
+  const MarkedText text = RemoveMarker(marked);
+  EXPECT_EQ(SceneError(text.text),
+            fmt::format("{}:{}:{}: error: {}", kTestFileName, text.line, text.column, message));
 }
 
 #define TRIANGLE_MESH \
@@ -56,7 +48,7 @@ TEST(NonFiniteGeometry, HugeAndTinyNormalsAreNormalisedNotZeroed) {
   const SceneDescription scene = ParseSceneText(
       R"({"objects": [{"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
         "triangles": [[0, 1, 2]], "normals": [[0, 0, 1e30], [0, 3e-30, 0], [1, 1, 0]]}]})",
-      "limits.json", ".");
+      kTestFileName, ".");
   ASSERT_EQ(scene.meshes.size(), 1u);
   const std::vector<Vec3>& normals = scene.meshes[0].normals;
   EXPECT_TRUE(normals[0] == Vec3(0, 0, 1));
@@ -84,7 +76,7 @@ TEST(NonFiniteGeometry, AVelocityThatSweepsBeyondFloatRangeIsRefused) {
   // The same velocity over a shorter shutter stays in range.
   EXPECT_NO_THROW(ParseSceneText(R"({"objects": [{"type": "sphere", "center": [1e38, 0, 0],
     "radius": 1, "velocity": [3e38, 0, 0]}], "camera": {"shutter": [0, 0.5]}})",
-                                 "limits.json", "."));
+                                 kTestFileName, "."));
 }
 
 TEST(NonFiniteGeometry, ShapesWhoseExtentOverflowsAreRefused) {
@@ -104,7 +96,7 @@ TEST(NonFiniteGeometry, WhatIsAcceptedWritesBack) {
       R"({"objects": [{"type": "mesh", "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
         "triangles": [[0, 1, 2]], "transform": {"scale": 1e38, "translate": [2e38, 0, 0]},
         "velocity": [3e37, 0, 0]}]})",
-      "limits.json", ".");
+      kTestFileName, ".");
   const std::string written = SceneToJson(scene);
   EXPECT_EQ(SceneToJson(ParseSceneText(written, "written.json", ".")), written);
 }

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <string>
 
-#include "cli_support.h"
+#include "test_support.h"
 
 namespace adaptrace {
 namespace {

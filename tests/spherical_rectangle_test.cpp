@@ -9,8 +9,14 @@
 #include <cmath>
 #include <vector>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
+
+using testing::kSigmas;
+using testing::Moments;
+using testing::SolidAngleIrradiance;
 
 // A rectangle of sides a x b centred on the axis at distance d: 4 asin(ab / sqrt((a^2+4d^2)
 // (b^2+4d^2))).
@@ -110,16 +116,9 @@ TEST(SphericalRectangle, EstimatesIrradianceWithoutBias) {
     for (const Vec3 point : {Vec3{0, 0, 0}, Vec3{1.5f, 1.2f, 0.3f}, Vec3{-3, 0, 2}}) {
       const double exact = QuadLightIrradiance(light, point, normal).x;
       const SphericalRectangle rect(point, light.corner, light.edge_u, light.edge_v);
-      constexpr int kSamples = 20000;
-      double sum = 0, squares = 0;
-      for (int k = 0; k < kSamples; ++k) {
-        const Vec3 w = Normalize(rect.Sample(random.Uniform2D(k)) - point);
-        const double value = rect.solid_angle() * std::max(0.0f, Dot(w, normal));
-        sum += value, squares += value * value;
-      }
-      const double mean = sum / kSamples;
-      const double error = std::sqrt((squares / kSamples - mean * mean) / kSamples);
-      EXPECT_NEAR(mean, exact, 4 * error + 1e-6) << "point " << point.x << " " << point.y;
+      const Moments estimate = SolidAngleIrradiance(rect, point, normal, random, 20000);
+      EXPECT_NEAR(estimate.mean(), exact, kSigmas * estimate.standard_error() + 1e-6)
+          << "point " << point.x << " " << point.y;
     }
 }
 

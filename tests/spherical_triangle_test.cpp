@@ -8,8 +8,14 @@
 #include <array>
 #include <cmath>
 
+#include "test_support.h"
+
 namespace adaptrace {
 namespace {
+
+using testing::kSigmas;
+using testing::Moments;
+using testing::SolidAngleIrradiance;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -125,16 +131,9 @@ TEST(SphericalTriangle, EstimatesIrradianceWithoutBias) {
   for (const Triangle& t : kTriangles) {
     if (t.a.y <= t.origin.y || t.b.y <= t.origin.y || t.c.y <= t.origin.y) continue;
     const SphericalTriangle tri(t.origin, t.a, t.b, t.c);
-    constexpr int kSamples = 20000;
-    double sum = 0, squares = 0;
-    for (int k = 0; k < kSamples; ++k) {
-      const Vec3 w = Normalize(tri.Sample(random.Uniform2D(k)) - t.origin);
-      const double value = tri.solid_angle() * std::max(0.0f, Dot(w, up));
-      sum += value, squares += value * value;
-    }
-    const double mean = sum / kSamples;
-    const double error = std::sqrt((squares / kSamples - mean * mean) / kSamples);
-    EXPECT_NEAR(mean, LambertIrradiance(t, up), 4 * error + 1e-6);
+    const Moments estimate = SolidAngleIrradiance(tri, t.origin, up, random, 20000);
+    EXPECT_NEAR(estimate.mean(), LambertIrradiance(t, up),
+                kSigmas * estimate.standard_error() + 1e-6);
   }
 }
 

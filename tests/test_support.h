@@ -1,6 +1,7 @@
 #pragma once
 // What several test files need: files and folders, running the real adaptrace binary, small
-// scenes with known answers, rendering and comparing films, and sample statistics.
+// scenes with known answers, parse errors at marked places, rendering and comparing films,
+// and sample statistics.
 
 #include <adaptrace/render/camera.h>
 #include <adaptrace/render/direct_lighting.h>
@@ -9,7 +10,10 @@
 #include <adaptrace/render/renderer.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/scene/scene_description.h>
+#include <adaptrace/scene/scene_file.h>
 #include <adaptrace/util/errors.h>
+#include <adaptrace/util/located_json.h>
+#include <adaptrace/util/random.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -25,7 +29,9 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <ostream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -61,6 +67,17 @@ inline std::filesystem::path FreshFolder(const std::string& name) {
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
+}
+
+// The documented example scene (tests/data/scenes/example.json) copied into `folder` with
+// the mesh file it refers to; returns the scene's path.
+inline std::filesystem::path DocumentedExampleScene(const std::filesystem::path& folder) {
+  std::filesystem::copy_file(std::filesystem::path(ADAPTRACE_TEST_DATA) / "scenes" / "example.json",
+                             folder / "example.json");
+  WriteText(folder / "tetrahedron.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 0 1\nv 0 1 0\n"
+            "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  return folder / "example.json";
 }
 
 // A fresh folder under the temporary directory, unique per process and instance, removed
@@ -99,6 +116,15 @@ class ScratchDir {
  private:
   std::filesystem::path path_;
 };
+
+// A fresh folder under the test output folder named after the running test
+// (<under>/<suite>.<test>), since CTest runs tests in parallel.
+inline std::filesystem::path FreshTestFolder(const std::string& under) {
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(test->test_suite_name()) + "." + test->name();
+  std::replace(name.begin(), name.end(), '/', '_');
+  return FreshFolder(under + "/" + name);
+}
 
 // ---- The adaptrace binary --------------------------------------------------------------
 
@@ -174,6 +200,81 @@ inline Vec3 FilmToPlane(const Camera& camera, Vec2 film, float depth) {
   return r.origin + r.direction * (depth / -r.direction.z);
 }
 
+// ---- Parse errors at a marked place -----------------------------------------------------
+
+// The file name that SceneError and JsonError give the text, as their messages start.
+inline constexpr char kTestFileName[] = "test.json";
+
+// A text with '@' right before the token an error must point at: the text without the '@',
+// and the token's line and column (counting characters, not bytes).
+struct MarkedText {
+  std::string text;
+  int line = 1;
+  int column = 1;
+};
+
+inline MarkedText RemoveMarker(std::string_view marked) {
+  MarkedText result;
+  const size_t marker = marked.find('@');
+  EXPECT_NE(marker, std::string_view::npos) << "test text has no @ marker: " << marked;
+  for (size_t i = 0; i < marker && i < marked.size(); ++i) {
+    if (marked[i] == '\n') {
+      ++result.line;
+      result.column = 1;
+    } else if ((static_cast<unsigned char>(marked[i]) & 0xC0) != 0x80) {
+      ++result.column;
+    }
+  }
+  result.text = std::string(marked.substr(0, marker)) +
+                std::string(marker < marked.size() ? marked.substr(marker + 1) : "");
+  return result;
+}
+
+// What ParseSceneText throws for `text` read as kTestFileName, or "" (and a failure) if it
+// accepts it.
+inline std::string SceneError(const std::string& text,
+                              const std::filesystem::path& base_dir = ".") {
+  try {
+    ParseSceneText(text, kTestFileName, base_dir);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+
+// The same for ParseLocatedJson.
+inline std::string JsonError(const std::string& text) {
+  try {
+    ParseLocatedJson(text, kTestFileName);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+
+// A case of a parameterised test of refused input.
+struct BadInput {
+  const char* name;
+  const char* marked_text;  // '@' marks where the error must point
+  std::vector<std::string> keywords;
+};
+
+inline void PrintTo(const BadInput& input, std::ostream* out) { *out << input.name; }
+
+// `message` points at the marked place of kTestFileName and says every keyword.
+inline void ExpectLocatedError(const std::string& message, const MarkedText& marked,
+                               const std::vector<std::string>& keywords) {
+  const std::string prefix =
+      fmt::format("{}:{}:{}: error: ", kTestFileName, marked.line, marked.column);
+  EXPECT_TRUE(message.starts_with(prefix)) << "expected prefix " << prefix << "\n got " << message;
+  for (const std::string& keyword : keywords) {
+    EXPECT_NE(message.find(keyword), std::string::npos)
+        << "message lacks \"" << keyword << "\": " << message;
+  }
+}
+
 // ---- Rendering and comparing -----------------------------------------------------------
 
 inline RenderResult RenderWith(const Scene& scene, const RenderSettings& settings, uint64_t seed,
@@ -238,6 +339,17 @@ inline void ExpectFilmSumsToTotals(const RenderResult& result) {
   }
 }
 
+// Default settings but for `effect`, which uses `method` with `rays` rays.
+inline RenderSettings WithEffect(Effect effect, Method method, int rays) {
+  RenderSettings settings;
+  settings[effect].method = method;
+  settings[effect].rays = rays;
+  return settings;
+}
+
+// "(r, g, b)", for messages.
+inline std::string Describe(const Vec3& v) { return fmt::format("({}, {}, {})", v.x, v.y, v.z); }
+
 // ---- Statistics ------------------------------------------------------------------------
 
 // Two-sided: a correct estimator fails a kSigmas test with probability 6e-5.
@@ -256,6 +368,41 @@ class Moments {
   double sum_ = 0, sum2_ = 0;
   int64_t n_ = 0;
 };
+
+// Errors of many independent estimates: bias and mean squared error, each with its
+// standard error.
+struct ErrorStats {
+  Moments error, squared;
+  void Add(double e) { error.Add(e), squared.Add(e * e); }
+  double Mse() const { return squared.mean(); }
+  double Rmse() const { return std::sqrt(Mse()); }
+};
+
+// RMSE(a) / RMSE(b) and its standard error: relative errors of the MSEs add in quadrature
+// and halve under the square root.
+struct Ratio {
+  double value, standard_error;
+};
+inline Ratio RmseRatio(const ErrorStats& a, const ErrorStats& b) {
+  const double r = std::sqrt(a.Mse() / b.Mse());
+  const double rel_a = a.squared.standard_error() / a.Mse();
+  const double rel_b = b.squared.standard_error() / b.Mse();
+  return {r, 0.5 * r * std::sqrt(rel_a * rel_a + rel_b * rel_b)};
+}
+
+// Irradiance at `point` (normal `normal`) from a light of radiance 1 by sampling the solid
+// angle that `light` (a SphericalRectangle or SphericalTriangle) subtends there: the
+// estimates solid_angle * max(0, cos) of `samples` directions, whose mean is unbiased.
+template <class SolidAngleSampler>
+Moments SolidAngleIrradiance(const SolidAngleSampler& light, const Vec3& point, const Vec3& normal,
+                             const RandomStream& random, int samples) {
+  Moments estimates;
+  for (int k = 0; k < samples; ++k) {
+    const Vec3 w = Normalize(light.Sample(random.Uniform2D(k)) - point);
+    estimates.Add(light.solid_angle() * std::max(0.0f, Dot(w, normal)));
+  }
+  return estimates;
+}
 
 // ---- GoogleTest ------------------------------------------------------------------------
 
