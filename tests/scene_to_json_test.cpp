@@ -102,6 +102,31 @@ TEST(SceneToJson, SameSceneShowsWhatDiffers) {
   EXPECT_NE(std::string(SameScene(a, b).message()).find("the name"), std::string::npos);
 }
 
+// A smoothed mesh is written as "smooth" with its crease angle (the reader refuses
+// "normals" with "smooth"), and reading it smooths the written positions to the same
+// normals again: a tent of four triangles, its ridge split at 90 degrees for the mesh creased
+// at 60 and joined for the one creased at 120; the flat side pair is joined in both.
+TEST(SceneToJson, SmoothMeshesRoundTrip) {
+  const std::string tent = R"("type": "mesh",
+      "positions": [[0, 0, 0], [1, 0, 0], [0, 1, 1], [0, 1, -1], [1, 1, 1], [1, 1, -1]],
+      "triangles": [[0, 2, 1], [1, 2, 4], [0, 1, 3], [1, 5, 3]])";
+  const SceneDescription scene = ParseSceneText(R"({"objects": [{)" + tent +
+                                                    R"(, "smooth": true},
+      {)" + tent + R"(, "smooth": true, "crease_angle": 120}]})",
+                                                "smooth.json", ".");
+  ASSERT_EQ(scene.meshes.size(), 2u);
+  EXPECT_TRUE(scene.meshes[0].smooth && scene.meshes[1].smooth);
+  EXPECT_NE(scene.meshes[0].positions.size(), scene.meshes[1].positions.size());
+
+  const std::string json = SceneToJson(scene);
+  EXPECT_EQ(json.find("\"normals\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"smooth\": true,\n      \"crease_angle\": 120,"), std::string::npos)
+      << json;
+  const SceneDescription reread = ParseSceneText(json, "written.json", ".");
+  EXPECT_TRUE(SameScene(WithOriginsOf(reread, scene), scene));
+  EXPECT_EQ(SceneToJson(reread), json);
+}
+
 TEST(SceneToJson, RenderSettingsRoundTrip) {
   SceneDescription scene;
   scene.render.aa = {Method::kSqm, 100, 0.125f, 5, true};

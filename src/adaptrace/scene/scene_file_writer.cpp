@@ -187,7 +187,12 @@ std::string SceneToJson(const SceneDescription& scene) {
     OrderedJson triangles = OrderedJson::array();
     for (const auto& t : mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
     OrderedJson object = {{"type", "mesh"}, {"positions", positions}, {"triangles", triangles}};
-    if (!mesh.normals.empty()) {
+    if (mesh.smooth) {
+      // The reader computes the same normals again from the same positions and triangles
+      // (it refuses "normals" together with "smooth").
+      object["smooth"] = true;
+      object["crease_angle"] = FloatJson(mesh.crease_angle_degrees);
+    } else if (!mesh.normals.empty()) {
       OrderedJson normals = OrderedJson::array();
       for (const Vec3& n : mesh.normals) normals.push_back(Vec3Json(n));
       object["normals"] = normals;
