@@ -31,15 +31,8 @@
 namespace adaptrace {
 namespace {
 
-using testing::Describe;
 using testing::Emitter;
 using testing::ExpectFilmSumsToTotals;
-using testing::FilmToPlane;
-using testing::kGrey;
-using testing::kLight;
-using testing::kSigmas;
-using testing::Moments;
-using testing::PointAt;
 using testing::RenderWith;
 using testing::SameBits;
 

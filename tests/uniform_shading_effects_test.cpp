@@ -36,7 +36,6 @@ using testing::kGrey;
 using testing::kLight;
 using testing::kSigmas;
 using testing::LightScene;
-using testing::Moments;
 using testing::PointAt;
 using testing::Ratio;
 using testing::RenderWith;
