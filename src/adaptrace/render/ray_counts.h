@@ -9,6 +9,8 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace adaptrace {
 
@@ -74,17 +76,20 @@ using PixelCounts = BasicSampleCounts<uint32_t>;   // one pixel
 using RenderCounts = BasicSampleCounts<uint64_t>;  // a whole render
 
 // The sum of a few pixels' counts (a camera packet's), the same as adding them with +=.
-// Plain code for the compiler's vectoriser: a pixel's counts are read as one array of 32-bit
-// fields, and every field is both summed and maximised, so an Add is a few vector adds and
-// maxima instead of 25 scalar read-modify-writes; Sum() takes the maxima where the counts
-// want a maximum (max_rays_per_point). Few pixels only: the sums are 32-bit like the pixels'.
+// Plain code for the compiler's vectoriser: a pixel's counts are read field by field from
+// its bytes (25 uint32 in a row), and every field is both summed and maximised, so an Add
+// is a few vector adds and maxima straight from the pixel's memory, with the running sums
+// in registers; Sum() takes the maxima where the counts want a maximum
+// (max_rays_per_point). Few pixels only: the sums are 32-bit like the pixels'.
 class PixelCountsSum {
  public:
   void Add(const PixelCounts& pixel) {
-    const Fields fields = std::bit_cast<Fields>(pixel);
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&pixel);
     for (size_t i = 0; i < kFields; ++i) {
-      sums_[i] += fields[i];
-      maxima_[i] = std::max(maxima_[i], fields[i]);
+      uint32_t field;
+      std::memcpy(&field, bytes + i * sizeof(field), sizeof(field));
+      sums_[i] += field;
+      maxima_[i] = std::max(maxima_[i], field);
     }
   }
 
@@ -99,7 +104,8 @@ class PixelCountsSum {
  private:
   static constexpr size_t kFields = sizeof(PixelCounts) / sizeof(uint32_t);
   using Fields = std::array<uint32_t, kFields>;
-  static_assert(sizeof(Fields) == sizeof(PixelCounts), "PixelCounts is 32-bit fields only");
+  static_assert(sizeof(Fields) == sizeof(PixelCounts) && std::is_trivially_copyable_v<PixelCounts>,
+                "PixelCounts is 32-bit fields only");
 
   Fields sums_{};
   Fields maxima_{};
