@@ -105,6 +105,19 @@ bool Later(TextPosition a, TextPosition b) {
 
 }  // namespace
 
+namespace {
+// The render key `key` naming one of a few choices, read by `parse`; an unknown name fails
+// as "unknown WHAT NAME; CHOICES".
+template <class Parse>
+auto ReadName(const LocatedValue& value, std::string_view key, std::string_view what,
+              std::string_view choices, Parse&& parse) {
+  const std::string& name = ExpectString(value, fmt::format("render \"{}\"", key));
+  const auto parsed = parse(name);
+  if (!parsed) value.Fail(fmt::format("unknown {} {}; {}", what, Quoted(name), choices));
+  return *parsed;
+}
+}  // namespace
+
 void ReadRender(const LocatedValue& value, SceneReader& reader) {
   ExpectObject(value, "\"render\"");
   std::vector<std::string_view> effects;
@@ -115,26 +128,14 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   effects.push_back("target_error");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
-  if (const LocatedValue* sampler = object.Optional("sampler")) {
-    const std::string& name = ExpectString(*sampler, "render \"sampler\"");
-    const std::optional<SampleSequence> parsed = ParseSampler(name);
-    if (!parsed) {
-      sampler->Fail(
-          fmt::format("unknown sampler {}; samplers are \"independent\", \"stratified\", \"sobol\"",
-                      Quoted(name)));
-    }
-    render.sampler = *parsed;
-  }
-  if (const LocatedValue* sampling = object.Optional("light_sampling")) {
-    const std::string& name = ExpectString(*sampling, "render \"light_sampling\"");
-    const std::optional<LightSampling> parsed = ParseLightSampling(name);
-    if (!parsed) {
-      sampling->Fail(
-          fmt::format("unknown light sampling {}; light samplings are \"area\", \"solid-angle\"",
-                      Quoted(name)));
-    }
-    render.light_sampling = *parsed;
-  }
+  if (const LocatedValue* sampler = object.Optional("sampler"))
+    render.sampler =
+        ReadName(*sampler, "sampler", "sampler",
+                 "samplers are \"independent\", \"stratified\", \"sobol\"", ParseSampler);
+  if (const LocatedValue* sampling = object.Optional("light_sampling"))
+    render.light_sampling =
+        ReadName(*sampling, "light_sampling", "light sampling",
+                 "light samplings are \"area\", \"solid-angle\"", ParseLightSampling);
   if (const LocatedValue* mis = object.Optional("glossy_mis"))
     render.glossy_mis = ExpectBoolean(*mis, "render \"glossy_mis\"");
   if (const LocatedValue* target = object.Optional("target_error")) {
