@@ -434,3 +434,70 @@ TEST(Snell, SlabExitsParallelToTheIncomingRay) {
 
 }  // namespace
 }  // namespace adaptrace
+
+namespace adaptrace {
+namespace {
+
+TEST(PermutedIndex, IsABijectionForEveryCountAndSeed) {
+  for (int n = 1; n <= 130; ++n)
+    for (uint64_t seed : {0ull, 1ull, 0x9e3779b97f4a7c15ull, 12345678901234ull}) {
+      std::vector<int> seen(n, 0);
+      for (int i = 0; i < n; ++i) {
+        const int p = PermutedIndex(i, n, seed);
+        ASSERT_GE(p, 0);
+        ASSERT_LT(p, n);
+        ++seen[p];
+      }
+      for (int k = 0; k < n; ++k) ASSERT_EQ(seen[k], 1) << "n " << n << " seed " << seed;
+    }
+}
+
+TEST(PermutedIndex, DifferentSeedsShuffleDifferently) {
+  int moved = 0, differ = 0;
+  for (uint64_t seed = 1; seed <= 100; ++seed)
+    for (int i = 0; i < 16; ++i) {
+      moved += PermutedIndex(i, 16, seed) != i;
+      differ += PermutedIndex(i, 16, seed) != PermutedIndex(i, 16, seed + 1000);
+    }
+  EXPECT_GT(moved, 1300);  // of 1600: a fixed point has chance 1/16
+  EXPECT_GT(differ, 1300);
+}
+
+}  // namespace
+}  // namespace adaptrace
+
+#include <adaptrace/render/pixel_sampler.h>
+
+namespace adaptrace {
+namespace {
+
+// Stratified film cells go row by row with the sample index; the shutter slices must not
+// follow them, or moving edges are biased. Over many pixels, the film row and the time of a
+// pixel's samples are uncorrelated (they were perfectly correlated when paired by index).
+TEST(PixelSampler, StratifiedFilmCellsAndShutterSlicesAreNotPaired) {
+  for (Method motion : {Method::kJittered, Method::kUniform}) {
+    RenderSettings settings;
+    settings.aa = {Method::kStratified, 16};
+    settings.motion = {motion, 16};
+    const PixelSampler sampler(settings);
+    double sy = 0, st = 0, syy = 0, stt = 0, syt = 0;
+    int n = 0;
+    for (int x = 0; x < 64; ++x)
+      for (int y = 0; y < 64; ++y) {
+        const PixelStreams streams = sampler.Streams(PixelStream(7, x, y));
+        for (int j = 0; j < 16; ++j) {
+          const CameraSample s = sampler.Sample(x, y, j, streams);
+          const double fy = s.film.y - y, t = s.time;
+          sy += fy, st += t, syy += fy * fy, stt += t * t, syt += fy * t, ++n;
+        }
+      }
+    const double cov = syt / n - (sy / n) * (st / n);
+    const double correlation =
+        cov / std::sqrt((syy / n - sy * sy / n / n) * (stt / n - st * st / n / n));
+    // Independent pairs: the correlation's standard error is about 1 / sqrt(n) = 0.004.
+    EXPECT_LT(std::abs(correlation), 0.02) << MethodName(Effect::kMotion, motion);
+  }
+}
+
+}  // namespace
+}  // namespace adaptrace

@@ -51,10 +51,18 @@ CameraSample PixelSampler::SampleAt(int x, int y, int j, const PixelStreams& pix
   CameraSample sample;
   sample.film = {static_cast<float>(x) + offset.x, static_cast<float>(y) + offset.y};
   const EffectSettings& motion = settings_.motion;
-  if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
-    sample.time = EvenTime(Slot(j, motion.rays), motion.rays);
-  } else if (motion.method == Method::kJittered) {
+  // Stratified film cells follow j row by row, and so would the shutter slices: paired as
+  // they come, position and time would move together (the top of the pixel seen early in
+  // the shutter), which biases moving edges. The slices are shuffled per pixel instead.
+  const auto time_slot = [&] {
     const int slot = Slot(j, motion.rays);
+    if (settings_.aa.method != Method::kStratified) return slot;
+    return PermutedIndex(slot, motion.rays, HashCombine(pixel.pixel.key(), streams::kTime));
+  };
+  if (motion.method == Method::kUniform || motion.method == Method::kAdaptive) {
+    sample.time = EvenTime(time_slot(), motion.rays);
+  } else if (motion.method == Method::kJittered) {
+    const int slot = time_slot();
     sample.time = JitteredTime(slot, motion.rays, pixel.time.Uniform(slot));
   } else if (motion.method == Method::kAuto) {
     sample.time = pixel.time.Uniform(j);

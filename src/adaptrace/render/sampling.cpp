@@ -33,6 +33,23 @@ Vec2 StratifiedSample(int j, int n, Vec2 u) {
       (static_cast<float>(row_start) + u.y * static_cast<float>(row_cols)) / static_cast<float>(n)};
 }
 
+int PermutedIndex(int i, int n, uint64_t seed) {
+  if (n <= 1) return 0;
+  uint32_t mask = 1;
+  while (mask < static_cast<uint32_t>(n - 1)) mask = mask << 1 | 1;
+  const uint32_t a = static_cast<uint32_t>(seed), b = static_cast<uint32_t>(seed >> 32);
+  uint32_t v = static_cast<uint32_t>(i);
+  do {  // each step is a bijection of [0, mask]: xor, odd multiply, xorshift, all mod 2^k
+    v ^= a & mask;
+    v = (v * (b | 1)) & mask;
+    v ^= (v & mask) >> 1 ^ (v & mask) >> 3;
+    v = (v * 0x2c1b3c6du + (a >> 8)) & mask;
+    v ^= v >> 2;
+    v &= mask;
+  } while (v >= static_cast<uint32_t>(n));
+  return static_cast<int>(v);
+}
+
 float GlossyExponent(float roughness) {
   const float r = std::max(roughness, 1e-3f);
   return std::max(0.0f, 2.0f / (r * r) - 2.0f);

@@ -21,6 +21,12 @@ inline float JitteredTime(int j, int n, float u) {
   return (static_cast<float>(j) + u) / static_cast<float>(n);
 }
 
+// A permutation of [0, n) chosen by `seed`: i's image. For pairing the strata of two domains
+// of one sample (a pixel's film cell j and shutter slice j would otherwise move together).
+// Cycle walking over an invertible mix of the next power of two's bits, so every seed gives
+// a bijection.
+int PermutedIndex(int i, int n, uint64_t seed);
+
 // Phong exponent of the glossy lobe for a roughness in (0, 1]: the usual 2 / r^2 - 2.
 float GlossyExponent(float roughness);
 
