@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 // strace is missing or not allowed to trace here.
 std::string TracedCalls(const std::string& arguments, const fs::path& folder) {
   const fs::path log = folder / "strace.log";
+  // LeakSanitizer cannot run under ptrace: a sanitized CLI is traced with it off.
   const std::string command = fmt::format(
+      "ASAN_OPTIONS=\"${{ASAN_OPTIONS:+$ASAN_OPTIONS:}}detect_leaks=0\" "
       "strace -f -qq -o '{}' -e trace=openat,fsync,fdatasync,rename,renameat,renameat2 '{}' {} "
       ">/dev/null 2>'{}'",
       log.string(), ADAPTRACE_CLI, arguments, (folder / "cli.stderr").string());
