@@ -145,6 +145,13 @@ TEST(FuzzFinding, PlyElementCountBeyondTheFileIsRefused) {
       << message;
 }
 
+TEST(FuzzFinding, PlyElementCountPastTwoToThe64IsRefused) {
+  // "element face 6888...880" (30 digits): past uint64, so the guard let it through and
+  // assimp read a wrapped count of faces for ever, one empty read at a time.
+  const std::string message = ReplayFile("fuzz_mesh_ply", "face-count-past-2-to-the-64.ply");
+  EXPECT_TRUE(Contains(message, "\"face\" elements cannot fit in its 530 bytes")) << message;
+}
+
 TEST(FuzzFinding, PlyNegativeListCountIsRefused) {
   // A vertex line ending "999...9-0.00": assimp read the list count -0 as 4294967295 and
   // reserved 32 GiB for it (fatal under AddressSanitizer, std::bad_alloc otherwise).

@@ -172,11 +172,13 @@ void CheckPlyFile(const std::filesystem::path& path) {
       if (tokens.size() > 2) {
         const auto parsed =
             std::from_chars(tokens[2].data(), tokens[2].data() + tokens[2].size(), count);
-        if (parsed.ec == std::errc() && count > file_size) {
+        // A count past 2^64 (which assimp wraps, then reads for ever) cannot fit either.
+        if (parsed.ec == std::errc::result_out_of_range ||
+            (parsed.ec == std::errc() && count > file_size)) {
           FailMeshFile(path,
                        fmt::format("is not a valid PLY file: {} \"{}\" elements cannot fit in "
                                    "its {} bytes",
-                                   count, name, file_size));
+                                   std::string(tokens[2].substr(0, 40)), name, file_size));
         }
       }
       elements.push_back({name, count, {}});
