@@ -13,22 +13,14 @@
 #include <cmath>
 #include <string>
 
+#include "sampler_renders.h"
+
 namespace adaptrace {
 namespace {
 
-// builtin:NAME at 32 x 24; "lens" is the default scene with a thin lens (depth of field).
-RenderResult RenderSmall(const std::string& name, const RenderSettings& settings, int threads,
-                         int tile, uint64_t seed = 0) {
-  SceneDescription d = MakeBuiltinScene(name == "lens" ? "default" : name);
-  if (name == "lens") d.camera.aperture_radius = 0.15f;
-  d.image = {32, 24};
-  RenderOptions options;
-  options.settings = settings;
-  options.threads = threads;
-  options.tile_size = tile;
-  options.seed = seed;
-  return Render(Scene(d), options);
-}
+using testing::Convergence;
+using testing::Measure;
+using testing::RenderSmall;
 
 TEST(StratifiedSampler, NameAndSceneKeyRoundTrip) {
   EXPECT_EQ(SamplerName(SampleSequence::kStratified), "stratified");
@@ -57,27 +49,6 @@ TEST(StratifiedSampler, ImagesDoNotDependOnThreadsOrTiles) {
 
 // relMSE of `effect` under `method` with N rays against a converged reference from another
 // seed (so the reference shares no samples), at N = 16 and 256: its slope and level at 256.
-struct Convergence {
-  double slope;
-  double error_at_256;
-};
-Convergence Measure(const std::string& scene, Effect effect, Method method,
-                    SampleSequence sampler) {
-  RenderSettings reference_settings;
-  reference_settings[effect] = {method, 2048, 0};
-  reference_settings.sampler = SampleSequence::kSobol;
-  const Image reference = RenderSmall(scene, reference_settings, 2, 16, 77).film.ToImage();
-  double errors[2];
-  const int counts[2] = {16, 256};
-  for (int i = 0; i < 2; ++i) {
-    RenderSettings s;
-    s.sampler = sampler;
-    s[effect] = {method, counts[i], 0};
-    errors[i] = RelativeMse(RenderSmall(scene, s, 2, 16).film.ToImage(), reference);
-  }
-  return {std::log(errors[1] / errors[0]) / std::log(16.0), errors[1]};
-}
-
 struct DomainCase {
   const char* scene;
   Effect effect;
@@ -89,8 +60,9 @@ class StratifiedConvergence : public ::testing::TestWithParam<DomainCase> {};
 TEST_P(StratifiedConvergence, FasterThanIndependent) {
   const DomainCase& c = GetParam();
   const Convergence independent =
-      Measure(c.scene, c.effect, c.method, SampleSequence::kIndependent);
-  const Convergence stratified = Measure(c.scene, c.effect, c.method, SampleSequence::kStratified);
+      Measure(c.scene, c.effect, c.method, SampleSequence::kIndependent, 77);
+  const Convergence stratified =
+      Measure(c.scene, c.effect, c.method, SampleSequence::kStratified, 77);
   // Independent: slope about -1. Stratified: steeper, and at most half the error at 256.
   EXPECT_LT(stratified.slope, -1.15) << EffectName(c.effect);
   EXPECT_LT(stratified.slope, independent.slope) << EffectName(c.effect);

@@ -11,8 +11,14 @@
 #include <cmath>
 #include <vector>
 
+#include "sampler_renders.h"
+
 namespace adaptrace {
 namespace {
+
+using testing::Convergence;
+using testing::Measure;
+using testing::RenderSmall;
 
 TEST(Sampler, NamesRoundTrip) {
   for (SampleSequence s : {SampleSequence::kIndependent, SampleSequence::kSobol})
@@ -50,19 +56,6 @@ TEST(Sampler, IndependentStreamsIgnoreDimensionsAndSobolOnesDoNot) {
   EXPECT_EQ(b.Child(4).sequence(), SampleSequence::kSobol);
 }
 
-// builtin:NAME at 32 x 24; "lens" is the default scene with a thin lens (depth of field).
-RenderResult RenderSmall(const std::string& name, const RenderSettings& settings, int threads,
-                         int tile) {
-  SceneDescription d = MakeBuiltinScene(name == "lens" ? "default" : name);
-  if (name == "lens") d.camera.aperture_radius = 0.15f;
-  d.image = {32, 24};
-  RenderOptions options;
-  options.settings = settings;
-  options.threads = threads;
-  options.tile_size = tile;
-  return Render(Scene(d), options);
-}
-
 TEST(Sampler, SobolImagesDoNotDependOnThreadsOrTiles) {
   RenderSettings settings;
   settings.sampler = SampleSequence::kSobol;
@@ -79,27 +72,6 @@ TEST(Sampler, SobolImagesDoNotDependOnThreadsOrTiles) {
 
 // relMSE of `effect`'s uniform method at N rays under a sampler against a converged
 // reference, at N = 16 and N = 256: the error's slope and its level at 256.
-struct Convergence {
-  double slope;
-  double error_at_256;
-};
-Convergence Measure(const std::string& scene, Effect effect, Method uniform,
-                    SampleSequence sampler) {
-  RenderSettings reference_settings;
-  reference_settings[effect] = {uniform, 2048, 0};
-  reference_settings.sampler = SampleSequence::kSobol;
-  const Image reference = RenderSmall(scene, reference_settings, 2, 16).film.ToImage();
-  double errors[2];
-  const int counts[2] = {16, 256};
-  for (int i = 0; i < 2; ++i) {
-    RenderSettings s;
-    s.sampler = sampler;
-    s[effect] = {uniform, counts[i], 0};
-    errors[i] = RelativeMse(RenderSmall(scene, s, 2, 16).film.ToImage(), reference);
-  }
-  return {std::log(errors[1] / errors[0]) / std::log(16.0), errors[1]};
-}
-
 struct DomainCase {
   const char* scene;
   Effect effect;
