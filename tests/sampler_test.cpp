@@ -78,9 +78,9 @@ struct DomainCase {
   Method uniform;
 };
 
-// Glossy lobes are not here: in fig7 lobe rays that hit the light dominate the error, and
-// stratifying the lobe does not tame them (at 32 x 24, 256 rays: relMSE 9.4e-5 with Sobol,
-// 8.3e-5 independent); sampling the light at glossy points (MIS) is what will.
+// Glossy lobes are not here: lobe-only, in fig7 lobe rays that hit the light dominate the
+// error whatever the sampler; sampling the light at glossy points (MIS, tests/
+// glossy_mis_test.cpp) is what removes it.
 class SamplerConvergence : public ::testing::TestWithParam<DomainCase> {};
 
 TEST_P(SamplerConvergence, SobolConvergesFasterThanIndependent) {
