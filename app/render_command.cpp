@@ -166,8 +166,9 @@ void WarnAboutSettings(const RenderArguments& args, const SceneDescription& desc
         "lens rays per pixel all see the same; set the camera's \"aperture\" (a lens radius, "
         "e.g. 0.05) or use --dof none",
         MethodName(Effect::kDof, dof.method), description.name, dof.rays));
-  if (args.target_error && !UsesPixelAuto(description.render))
-    Warn(fmt::format("--target-error {} with no auto method: only aa, motion and dof auto use it",
+  if (args.target_error && !UsesPixelAuto(description.render) &&
+      !UsesNestedAuto(description.render))
+    Warn(fmt::format("--target-error {} with no auto method: only the auto methods use it",
                      *args.target_error));
 }
 

@@ -246,11 +246,15 @@ TEST(AutoSettings, TargetErrorAndAutoAreValidatedWithLocations) {
             }).find("scene.json:1:29: error: render \"target_error\" must be > 0, got -1"),
             std::string::npos)
       << ErrorOf([] { ParseSceneText(R"({"render": {"target_error": -1}})", "scene.json", "."); });
+  // Every effect has auto; a misspelt method is refused with the effect's methods listed.
+  EXPECT_EQ(ParseSceneText(R"({"render": {"shadows": {"method": "auto"}}})", "scene.json", ".")
+                .render.shadows.method,
+            Method::kAuto);
   const std::string shadows = ErrorOf(
-      [] { ParseSceneText(R"({"render": {"shadows": {"method": "auto"}}})", "scene.json", "."); });
+      [] { ParseSceneText(R"({"render": {"shadows": {"method": "autoo"}}})", "scene.json", "."); });
   EXPECT_NE(shadows.find("scene.json:1:35"), std::string::npos) << shadows;
-  EXPECT_NE(shadows.find("unknown shadows method \"auto\""), std::string::npos) << shadows;
-  EXPECT_NE(shadows.find("aa, motion and dof"), std::string::npos) << shadows;
+  EXPECT_NE(shadows.find("unknown shadows method \"autoo\""), std::string::npos) << shadows;
+  EXPECT_NE(shadows.find("did you mean \"auto\"?"), std::string::npos) << shadows;
   const std::string mixed = ErrorOf([] {
     ParseSceneText(R"({"render": {"aa": {"method": "auto"}, "motion": {"method": "adaptive"}}})",
                    "scene.json", ".");
@@ -276,7 +280,7 @@ TEST(AutoSettings, CommandLineRefusesBadTargetsAndAutoWhereThereIsNone) {
             std::string::npos)
       << negative.err;
   const auto shadows = testing::RunCli(
-      "render builtin:default --width 8 --height 6 --shadows auto -q -o ''", folder);
+      "render builtin:default --width 8 --height 6 --shadows autoo -q -o ''", folder);
   EXPECT_NE(shadows.exit_code, 0);
   EXPECT_NE(shadows.err.find("--shadows"), std::string::npos) << shadows.err;
   const auto ok = testing::RunCli(

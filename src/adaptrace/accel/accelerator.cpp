@@ -1,4 +1,5 @@
 #include <adaptrace/accel/accelerator.h>
+#include <adaptrace/accel/light_volume.h>
 #include <adaptrace/packets/simd_lanes.h>
 #include <embree3/rtcore.h>
 
@@ -6,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +28,8 @@ struct GeometryRecord {
   std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
   std::vector<int> quad_light;     // kQuads: primID -> light index or -1
   int mesh_index = -1;             // kMesh
+  // kQuads, kMesh: the vertex buffer of each time step (float3), for volume queries.
+  std::array<const float*, 2> vertices{};
 };
 
 void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
@@ -84,6 +88,7 @@ struct Accelerator::Impl {
         shutter_length(s.camera.shutter_close - s.camera.shutter_open) {}
 
   ~Impl() {
+    if (sphere_scene) rtcReleaseScene(sphere_scene);
     if (rtc_scene) rtcReleaseScene(rtc_scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -152,10 +157,12 @@ struct Accelerator::Impl {
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
     const int steps = moving ? 2 : 1;
     rtcSetGeometryTimeStepCount(geometry, steps);
+    GeometryRecord record;
     for (int step = 0; step < steps; ++step) {
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
                                                             RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                             4 * quads.size()));
+      record.vertices[step] = v;
       for (size_t k = 0; k < quads.size(); ++k) {
         const QuadSource& q = quads[k];
         const Vec3 base = q.corner + (moving ? OffsetAtStep(q.velocity, step) : Vec3(0.0f));
@@ -170,7 +177,6 @@ struct Accelerator::Impl {
     }
     auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), quads.size()));
-    GeometryRecord record;
     record.kind = GeometryKind::kQuads;
     record.moving = moving;
     for (size_t k = 0; k < quads.size(); ++k) {
@@ -190,10 +196,12 @@ struct Accelerator::Impl {
     const bool moving = Moves(mesh.velocity);
     const int steps = moving ? 2 : 1;
     rtcSetGeometryTimeStepCount(geometry, steps);
+    GeometryRecord record;
     for (int step = 0; step < steps; ++step) {
       auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, step,
                                                             RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                             mesh.positions.size()));
+      record.vertices[step] = v;
       const Vec3 offset = moving ? OffsetAtStep(mesh.velocity, step) : Vec3(0.0f);
       for (size_t k = 0; k < mesh.positions.size(); ++k) {
         const Vec3 p = mesh.positions[k] + offset;
@@ -205,11 +213,107 @@ struct Accelerator::Impl {
                                 3 * sizeof(unsigned), mesh.triangles.size()));
     for (size_t k = 0; k < mesh.triangles.size(); ++k)
       for (int c = 0; c < 3; ++c) index[3 * k + c] = mesh.triangles[k][c];
-    GeometryRecord record;
     record.kind = GeometryKind::kMesh;
     record.mesh_index = mesh_index;
     record.moving = moving;
     Attach(geometry, std::move(record));
+  }
+
+  // Volume queries (MayBlock). Point queries skip Embree's spheres (a point geometry), so
+  // the spheres go into a scene of their own, as user geometry with bounds, built at the
+  // first query: renders that never ask do not pay for it.
+  RTCScene sphere_scene = nullptr;
+  std::once_flag sphere_scene_built;
+  std::vector<int> sphere_scene_index;  // its primID -> SceneDescription::spheres index
+
+  // Sphere k's centre at shutter fraction `time`.
+  Vec3 SphereCentre(const Sphere& s, float time) const {
+    return s.center + s.velocity * (shutter_open + shutter_length * time);
+  }
+
+  void BuildSphereScene() {
+    sphere_scene = rtcNewScene(device);
+    for (size_t i = 0; i < scene.spheres.size(); ++i) sphere_scene_index.push_back(int(i));
+    if (!sphere_scene_index.empty()) {
+      RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+      rtcSetGeometryUserPrimitiveCount(geometry, sphere_scene_index.size());
+      rtcSetGeometryTimeStepCount(geometry, 2);  // static spheres have equal bounds at both
+      rtcSetGeometryUserData(geometry, this);
+      rtcSetGeometryBoundsFunction(
+          geometry,
+          [](const RTCBoundsFunctionArguments* args) {
+            const auto* self = static_cast<const Impl*>(args->geometryUserPtr);
+            const Sphere& s = self->scene.spheres[self->sphere_scene_index[args->primID]];
+            const Vec3 c = self->SphereCentre(s, static_cast<float>(args->timeStep));
+            const float r = s.radius * 1.0001f + 1e-6f * MaxAbsComponent(c);
+            *args->bounds_o = {c.x - r, c.y - r, c.z - r, 0, c.x + r, c.y + r, c.z + r, 0};
+          },
+          nullptr);
+      rtcCommitGeometry(geometry);
+      rtcAttachGeometry(sphere_scene, geometry);
+      rtcReleaseGeometry(geometry);
+    }
+    rtcCommitScene(sphere_scene);
+  }
+
+  // What a volume query carries through Embree's callbacks.
+  struct VolumeQuery {
+    const Impl* impl;
+    const LightPyramid* pyramid;
+    float time;
+    int light;
+    int tested = 0;
+    bool may_block = false;
+  };
+  // More primitives than this near the pyramid: give up and call it blocked (sampling is
+  // then the safe answer, and the query's cost stays bounded in big scenes).
+  static constexpr int kMaxTestedPrimitives = 48;
+
+  static bool Stop(RTCPointQueryFunctionArguments* args, VolumeQuery& q) {
+    q.may_block = true;
+    args->query->radius = 0;  // nothing further is visited
+    return true;
+  }
+
+  // Vertex `index` of a quad or mesh geometry at shutter fraction `time`.
+  static Vec3 VertexAt(const GeometryRecord& record, unsigned index, float time) {
+    const float* v0 = record.vertices[0] + 3 * index;
+    const Vec3 a(v0[0], v0[1], v0[2]);
+    if (!record.moving) return a;
+    const float* v1 = record.vertices[1] + 3 * index;
+    return a + (Vec3(v1[0], v1[1], v1[2]) - a) * time;
+  }
+
+  static bool PrimitiveQuery(RTCPointQueryFunctionArguments* args) {
+    auto& q = *static_cast<VolumeQuery*>(args->userPtr);
+    if (q.may_block) return false;
+    const GeometryRecord& record = q.impl->records[args->geomID];
+    Vec3 v[4];
+    int count = 0;
+    if (record.kind == GeometryKind::kQuads) {
+      if (record.quad_light[args->primID] == q.light) return false;  // the light itself
+      for (unsigned c = 0; c < 4; ++c) v[c] = VertexAt(record, 4 * args->primID + c, q.time);
+      count = 4;
+    } else if (record.kind == GeometryKind::kMesh) {
+      const auto& tri = q.impl->scene.meshes[record.mesh_index].triangles[args->primID];
+      for (int c = 0; c < 3; ++c) v[c] = VertexAt(record, tri[c], q.time);
+      count = 3;
+    } else {
+      return false;  // spheres: the sphere scene's query
+    }
+    if (++q.tested > kMaxTestedPrimitives || PolygonMayTouch(*q.pyramid, v, count))
+      return Stop(args, q);
+    return false;
+  }
+
+  static bool SphereQuery(RTCPointQueryFunctionArguments* args) {
+    auto& q = *static_cast<VolumeQuery*>(args->userPtr);
+    if (q.may_block) return false;
+    const Sphere& s = q.impl->scene.spheres[q.impl->sphere_scene_index[args->primID]];
+    if (++q.tested > kMaxTestedPrimitives ||
+        SphereMayTouch(*q.pyramid, q.impl->SphereCentre(s, q.time), s.radius))
+      return Stop(args, q);
+    return false;
   }
 
   // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs. Always
@@ -344,6 +448,55 @@ bool Accelerator::Occluded(const Ray& ray) const {
   FillRay(ray, &r);
   rtcOccluded1(impl_->rtc_scene, &context, &r);
   return r.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+bool Accelerator::MayBlock(const LightPyramid& pyramid, float time, int light) const {
+  Impl& m = *impl_;
+  const BoundingSphere bounds = PyramidBounds(pyramid);
+  Impl::VolumeQuery state{&m, &pyramid, time, light};
+  const auto query = [&](RTCScene scene, RTCPointQueryFunction function) {
+    alignas(16) RTCPointQuery q;
+    q.x = bounds.centre.x, q.y = bounds.centre.y, q.z = bounds.centre.z;
+    q.radius = bounds.radius, q.time = time;
+    RTCPointQueryContext context;
+    rtcInitPointQueryContext(&context);
+    rtcPointQuery(scene, &q, &context, function, &state);
+  };
+  query(m.rtc_scene, Impl::PrimitiveQuery);
+  if (state.may_block || m.scene.spheres.empty()) return state.may_block;
+  std::call_once(m.sphere_scene_built, [&] { m.BuildSphereScene(); });
+  query(m.sphere_scene, Impl::SphereQuery);
+  return state.may_block;
+}
+
+bool Accelerator::BlocksAll(const LightPyramid& pyramid, float time, int light) const {
+  const Impl& m = *impl_;
+  Ray ray;
+  ray.origin = pyramid.apex;
+  ray.direction = pyramid.corners[0] - pyramid.apex;
+  ray.tmax = 1;
+  ray.time = time;
+  const RTCRayHit hit = TraceClosest(m.rtc_scene, ray);
+  if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  const GeometryRecord& record = m.records[hit.hit.geomID];
+  const unsigned prim = hit.hit.primID;
+  Vec3 v[4];
+  switch (record.kind) {
+    case GeometryKind::kSpheres: {
+      const Sphere& s = m.scene.spheres[record.sphere_index[prim]];
+      return SphereBlocksAll(pyramid, m.SphereCentre(s, time), s.radius);
+    }
+    case GeometryKind::kQuads:
+      if (record.quad_light[prim] == light) return false;
+      for (unsigned c = 0; c < 4; ++c) v[c] = Impl::VertexAt(record, 4 * prim + c, time);
+      return PolygonBlocksAll(pyramid, v, 4);
+    case GeometryKind::kMesh: {
+      const auto& tri = m.scene.meshes[record.mesh_index].triangles[prim];
+      for (int c = 0; c < 3; ++c) v[c] = Impl::VertexAt(record, tri[c], time);
+      return PolygonBlocksAll(pyramid, v, 3);
+    }
+  }
+  return false;
 }
 
 namespace {

@@ -3,6 +3,7 @@
 // lights (with linear motion where objects move) and answers closest-hit and occlusion
 // queries. No other file sees an Embree handle.
 
+#include <adaptrace/accel/light_volume.h>
 #include <adaptrace/accel/ray.h>
 #include <adaptrace/scene/scene_description.h>
 
@@ -32,6 +33,16 @@ class Accelerator {
   // Occlusion of the packet's rays i with active[i] at once (Embree's 8-wide packets):
   // occluded[i] is what Occluded(packet.ray(i)) says; false for inactive lanes.
   void OccludedPacket(const RayPacket& packet, const bool* active, bool* occluded) const;
+
+  // Whether anything may block some shadow ray inside `pyramid` (light_volume.h) at shutter
+  // fraction `time`, quad light `light` itself aside: false is a certificate that every
+  // ray from the apex to the light gets through; true may be a false alarm (a primitive
+  // close to the pyramid, or too many near it to test).
+  bool MayBlock(const LightPyramid& pyramid, float time, int light) const;
+  // Whether the first primitive that the ray to the pyramid's first corner meets blocks
+  // every ray in the pyramid (light_volume.h's BlocksAll tests): true is a certificate that
+  // no part of the light is visible. Traces one ray.
+  bool BlocksAll(const LightPyramid& pyramid, float time, int light) const;
 
   // Raw throughput probes for the benchmarks: trace without building a SurfaceHit.
   bool IntersectRaw(const Ray& ray) const;

@@ -21,6 +21,7 @@
 #include <adaptrace/adaptive/error_estimate.h>
 
 #include <algorithm>
+#include <cmath>
 #include <concepts>
 
 namespace adaptrace {
@@ -30,7 +31,15 @@ struct AutoSettings {
   int max_samples = 256;   // --X-rays
   float target_error = 0;  // relMSE of the point's mean to reach
   int gated_samples = 64;  // the floor of a point whose gate is open
+  // How the variance of a mean falls with its count n, as n^-exponent: 1 for independent
+  // samples; stratified and Sobol ones converge faster (VarianceExponentOf).
+  float variance_exponent = 1;
 };
+
+// The variance exponent the samplers reach on the integrands a render has (edges, shadows'
+// visibility, glossy lobes): measured slopes of relMSE against N of -1.3 to -1.6 for
+// stratified and Sobol samples (docs/benchmarks.md, "Convergence"); 1.5 is their middle.
+inline float VarianceExponentOf(bool stratified_samples) { return stratified_samples ? 1.5f : 1.0f; }
 
 template <class D>
 concept AutoDomain = requires(D& d, const D& c, BlockedMean& mean, int i) {
@@ -38,18 +47,32 @@ concept AutoDomain = requires(D& d, const D& c, BlockedMean& mean, int i) {
   { c.Gated() } -> std::convertible_to<bool>;
 };
 
+// A domain may put a floor under the estimate: the error its samples cannot show, e.g.
+// shadow samples that all agree although nothing proves the rest of the light would.
+template <class D>
+concept HasErrorFloor = requires(const D& d, int count) {
+  { d.ErrorFloor(count) } -> std::convertible_to<float>;
+};
+
 // The estimated relMSE of a mean of samples; 0 with fewer than 2 samples (nothing to say).
-inline float EstimatedRelativeError(const BlockedMean& mean) {
+// The blocks' spread gives the variance of one block's mean; for independent samples the
+// whole mean's is that over the number of blocks b, for samples whose variance falls as
+// n^-exponent it is that over b^exponent.
+inline float EstimatedRelativeError(const BlockedMean& mean, float variance_exponent = 1) {
   if (mean.count() < 2) return 0;
-  return RelativeSquaredError(mean.VarianceOfMean(), mean.Mean());
+  const float blocks = static_cast<float>(std::min(mean.count(), BlockedMean::kBlocks));
+  const float faster = variance_exponent == 1 ? 1.0f : std::pow(blocks, 1 - variance_exponent);
+  return RelativeSquaredError(mean.VarianceOfMean() * faster, mean.Mean());
 }
 
 // One point's samples and the decision on them, kept between checks.
 class AutoPoint {
  public:
-  // Draws the schedule's first count.
+  // Draws the schedule's first count; the estimate assumes `variance_exponent`
+  // (AutoSettings).
   template <AutoDomain Domain>
-  void Start(Domain& domain, const StoppingSchedule& schedule) {
+  void Start(Domain& domain, const StoppingSchedule& schedule, float variance_exponent = 1) {
+    variance_exponent_ = variance_exponent;
     DrawTo(domain, schedule.first());
   }
   // Doubles the count (capped at the schedule's maximum).
@@ -70,11 +93,12 @@ class AutoPoint {
     if (target <= begin) return;
     mean_.Grow(target);
     domain.DrawInto(begin, target, mean_);
-    error_ = EstimatedRelativeError(mean_);
+    error_ = EstimatedRelativeError(mean_, variance_exponent_);
   }
 
   BlockedMean mean_;
   float error_ = 0;
+  float variance_exponent_ = 1;
 };
 
 // Whether a point at `count` samples, with estimated error `error`, asks for more on its own
@@ -98,9 +122,17 @@ template <AutoDomain Domain>
 AutoResult Auto(Domain& domain, const AutoSettings& settings) {
   const StoppingSchedule schedule(settings.min_samples, settings.max_samples);
   AutoPoint point;
-  point.Start(domain, schedule);
-  while (AutoWantsMore(point.count(), point.error(), domain.Gated(), settings))
+  const auto error = [&] {
+    if constexpr (HasErrorFloor<Domain>)
+      return std::max(point.error(), static_cast<float>(domain.ErrorFloor(point.count())));
+    else
+      return point.error();
+  };
+  point.Start(domain, schedule, settings.variance_exponent);
+  while (AutoWantsMore(point.count(), error(), domain.Gated(), settings))
     point.Continue(domain, schedule);
+  // The estimate reported is the samples' own: a floor decides stopping, it is not an error
+  // the samples showed.
   return {point.Mean(), point.count(), point.error(), point.count() > schedule.first()};
 }
 

@@ -217,8 +217,8 @@ Rgb Integrator::TraceGlossyContinuation(const Ray& ray, const ShadingPoint& sp,
 void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& sp,
                                   const Vec3& face_normal, float time, const PathState& state,
                                   const RandomStream& random, int begin, int end,
-                                  PixelCounts& counts, Rgb* colours,
-                                  const GlossyLights* lights) const {
+                                  PixelCounts& counts, Rgb* colours, const GlossyLights* lights,
+                                  SurfaceKey* keys) const {
   constexpr int kLanes = Accelerator::kPacketSize;
   const int n = end - begin;
   assert(n <= kMaxSortedLobeSamples);
@@ -240,14 +240,20 @@ void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& 
       paths[j] = random.Child(streams::kGlossyPath + static_cast<uint64_t>(begin + k));
     }
     Rgb seen[kLanes];
-    if (!lights) {
+    if (!lights && !keys) {
       TracePacket(rays, m, paths, shared, seen, {state.depth + 1, true});
-    } else {  // the hits are needed: which rays met a light
+    } else {  // the hits are needed: which rays met a light, what each ray hit
       HitPacket hits;
       scene_.accelerator().IntersectPacket(rays, m, &hits);
       ShadePacket(rays, hits, m, paths, shared, seen, {state.depth + 1, true});
-      for (int j = 0; j < m; ++j)
-        if (hits.found[j] && hits.light[j] >= 0) seen[j] *= lights->LobeWeight(rays[j].direction);
+      if (lights)
+        for (int j = 0; j < m; ++j)
+          if (hits.found[j] && hits.light[j] >= 0) seen[j] *= lights->LobeWeight(rays[j].direction);
+      if (keys)
+        for (int j = 0; j < m; ++j)
+          keys[order[p + j]] = hits.found[j] ? SurfaceKey{true, hits.material[j], hits.light[j],
+                                                          hits.geometric_normal[j], hits.t[j]}
+                                             : SurfaceKey{};
     }
     for (int j = 0; j < m; ++j) colours[order[p + j]] = seen[j];
   }

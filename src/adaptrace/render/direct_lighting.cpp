@@ -11,8 +11,11 @@
 namespace adaptrace {
 
 DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows,
-                               LightSampling light_sampling)
-    : scene_(scene), shadows_(shadows), light_sampling_(light_sampling) {
+                               LightSampling light_sampling, const AutoSettings& auto_settings)
+    : scene_(scene),
+      shadows_(shadows),
+      light_sampling_(light_sampling),
+      auto_settings_(auto_settings) {
   for (const QuadLight& light : scene.description().quad_lights) light_corners_.emplace_back(light);
 }
 
@@ -98,6 +101,9 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
     case Method::kSqm:
       estimate = QuadrantMethod(index, sp, random(), counts);
       break;
+    case Method::kAuto:
+      estimate = AutoMethod(index, sp, random(), counts);
+      break;
     default: {
       const QuadLightSamples samples = SamplesOf(index, sp);
       AddUniformSamples(samples, sp, random(), 0, shadows_.rays, false, estimate.sums, counts);
@@ -133,10 +139,11 @@ QuadLightSamples DirectLighting::SamplesOf(int index, const ShadingPoint& sp) co
                           light_corners_[index].unit_normal, sp.point, sp.normal, light_sampling_);
 }
 
-void DirectLighting::AddUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
+template <class OnSample>
+void DirectLighting::ForUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
                                        const RandomStream& random, int begin, int end,
-                                       bool assume_visible, LightSampleSums& sums,
-                                       PixelCounts& counts) const {
+                                       bool assume_visible, PixelCounts& counts,
+                                       OnSample&& on_sample) const {
   // Blocks of samples: first the geometry of a block (SampleBlock), then the shadow rays
   // (one packet) and the sums in sample order, so the sums are the same bits as adding
   // SampleQuadLight's one by one.
@@ -158,10 +165,104 @@ void DirectLighting::AddUniformSamples(const QuadLightSamples& samples, const Sh
     for (int j = 0; j < n; ++j) {
       const Vec3 target(tx[j], ty[j], tz[j]);
       const SampleGeometry geometry{inverse_distance[j], weight[j]};
-      sums += SampleSums(sp, light, target - sp.point, geometry, assume_visible || visible[j],
-                         specular);
+      on_sample(SampleSums(sp, light, target - sp.point, geometry, assume_visible || visible[j],
+                           specular));
     }
   }
+}
+
+void DirectLighting::AddUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
+                                       const RandomStream& random, int begin, int end,
+                                       bool assume_visible, LightSampleSums& sums,
+                                       PixelCounts& counts) const {
+  ForUniformSamples(samples, sp, random, begin, end, assume_visible, counts,
+                    [&](const LightSampleSums& sample) { sums += sample; });
+}
+
+DirectLighting::Certificate DirectLighting::Certify(int index, const ShadingPoint& sp,
+                                                    PixelCounts& counts) const {
+  const QuadLightCorners& light = light_corners_[index];
+  const std::array<Vec3, 4> corners = {light.corner(0), light.corner(1), light.corner(2),
+                                       light.corner(3)};
+  // The volume tests need the whole light above the surface through the rays' origin.
+  if (!LightAbovePlane(sp.origin, sp.normal, corners)) return Certificate::kNone;
+  const LightPyramid pyramid = MakeLightPyramid(sp.origin, sp.normal, corners, kShadowRayEnd);
+  const Accelerator& accelerator = scene_.accelerator();
+  if (!accelerator.MayBlock(pyramid, sp.time, index)) return Certificate::kLit;
+  ++counts.rays.shadow;  // the umbra test traces the ray to the first corner
+  return accelerator.BlocksAll(pyramid, sp.time, index) ? Certificate::kBlocked
+                                                        : Certificate::kNone;
+}
+
+DirectLighting::LightEstimate DirectLighting::AutoMethod(int index, const ShadingPoint& sp,
+                                                         const RandomStream& random,
+                                                         PixelCounts& counts) const {
+  const Certificate certificate = Certify(index, sp, counts);
+  const bool lit = certificate == Certificate::kLit;
+  const bool specular = HasSpecularLobe(*sp.material);
+  LightEstimate estimate;
+  if (certificate == Certificate::kBlocked) {  // the umbra: exactly zero
+    estimate.umbra = true;
+    return estimate;
+  }
+  if (lit && !specular) {  // the exact unoccluded light, as FPM's fully lit points get it
+    estimate.sums = {1, 1, Rgb(0.0f), 1};
+    return estimate;
+  }
+  // The light as auto's domain: sample k is sample k of the uniform pattern; what it says
+  // about the light's share at the point is the diffuse term with its visibility (the
+  // estimate divides by the exact irradiance, so an unblocked sample is exact) plus its
+  // specular term. Certainly lit: the specular lobe's samples need no ray.
+  struct AutoLight {
+    const DirectLighting& lighting;
+    int index;
+    const ShadingPoint& sp;
+    const RandomStream& random;
+    PixelCounts& counts;
+    bool assume_visible;
+    QuadLightSamples samples;
+    Rgb diffuse;  // kd / pi * E: the diffuse share of a fully visible sample
+    LightSampleSums sums;
+    int visible = 0, blocked = 0;
+
+    void DrawInto(int begin, int end, BlockedMean& mean) {
+      lighting.ForUniformSamples(samples, sp, random, begin, end, assume_visible, counts,
+                                 [&](const LightSampleSums& sample) {
+                                   sums += sample;
+                                   const bool seen = sample.visible_weight > 0;
+                                   if (sample.total_weight > 0) (seen ? visible : blocked) += 1;
+                                   const float area = lighting.light_corners_[index].area;
+                                   mean.Add((seen ? diffuse : Rgb(0.0f)) + sample.specular * area);
+                                 });
+    }
+    bool Gated() const { return visible > 0 && blocked > 0; }  // a penumbra
+    // Samples that all agree, with no certificate that the rest of the light agrees too,
+    // show no spread however thin the occluder they missed: they are charged the variance
+    // of half a disagreeing sample (p = 1/2 in n + 1), at the scale of the light's share.
+    float ErrorFloor(int n) const {
+      if (assume_visible || Gated() || n <= 0) return 0;
+      const float p = 0.5f / static_cast<float>(n + 1);
+      const Rgb variance = diffuse * diffuse * (p * (1 - p) / static_cast<float>(n));
+      return RelativeSquaredError(variance, visible > 0 ? diffuse : Rgb(0.0f));
+    }
+  } domain{
+      *this,
+      index,
+      sp,
+      random,
+      counts,
+      lit,
+      SamplesOf(index, sp),
+      sp.material->diffuse / kPi * QuadLightIrradiance(light_corners_[index], sp.point, sp.normal),
+      {},
+      0,
+      0};
+  const AutoResult result = Auto(domain, auto_settings_);
+  counts.effect(Effect::kShadows).AddError(result.error);
+  estimate.sums = domain.sums;
+  estimate.refined = result.refined;
+  estimate.by_solid_angle = domain.samples.by_solid_angle();
+  return estimate;
 }
 
 DirectLighting::LightEstimate DirectLighting::PenumbraMethod(int index, const ShadingPoint& sp,

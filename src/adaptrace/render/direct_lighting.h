@@ -28,8 +28,17 @@
 //            contribution moves by < eps, or N
 //   SQM      one ray per light quadrant, recursing into quadrants whose contribution
 //            differs from the mean by > eps, to sqm_depth levels
+//   auto     certificates first: when nothing in the scene comes near the volume that the
+//            point's shadow rays sweep (accel/light_volume.h), the light is fully visible
+//            and needs no ray; when the first thing the ray to a corner meets blocks every
+//            ray of that volume, the point is in the umbra. Otherwise statistical stopping
+//            (adaptive/auto_method.h): a forced minimum, doubling until the estimated relMSE
+//            of the light's share is below the point's target (render/nested_auto.h);
+//            samples that disagree (some blocked, some not) raise the floor to the gated
+//            count, and samples that all agree are charged the error they cannot show
 
 #include <adaptrace/accel/accelerator.h>
+#include <adaptrace/adaptive/auto_method.h>
 #include <adaptrace/render/lights.h>
 #include <adaptrace/render/quad_light_sampling.h>
 #include <adaptrace/render/ray_counts.h>
@@ -73,8 +82,10 @@ struct LightSampleSums {
 // packets/packet_direct_light.cpp.
 class DirectLighting {
  public:
+  // `auto_settings`: the stopping settings of --shadows auto (render/nested_auto.h).
   DirectLighting(const Scene& scene, const EffectSettings& shadows,
-                 LightSampling light_sampling = LightSampling::kArea);
+                 LightSampling light_sampling = LightSampling::kArea,
+                 const AutoSettings& auto_settings = {});
 
   Rgb Estimate(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
   // Estimate() at up to kPacketSize points at once: direct[i] for each i < count with
@@ -111,6 +122,12 @@ class DirectLighting {
   // samples come from the path's stream kShadow + light.
   Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& path,
                         PixelCounts& counts) const;
+  // Samples [begin, end) of the uniform pattern, each one's sums given to on_sample in
+  // order (defined in direct_lighting.cpp).
+  template <class OnSample>
+  void ForUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
+                         const RandomStream& random, int begin, int end, bool assume_visible,
+                         PixelCounts& counts, OnSample&& on_sample) const;
   // Samples [begin, end) of the uniform pattern added to `sums`.
   void AddUniformSamples(const QuadLightSamples& samples, const ShadingPoint& sp,
                          const RandomStream& random, int begin, int end, bool assume_visible,
@@ -119,6 +136,13 @@ class DirectLighting {
                                PixelCounts& counts) const;
   LightEstimate QuadrantMethod(int light, const ShadingPoint& sp, const RandomStream& random,
                                PixelCounts& counts) const;
+  // --shadows auto; adds the point's estimated relMSE to the shadows' counts.
+  LightEstimate AutoMethod(int light, const ShadingPoint& sp, const RandomStream& random,
+                           PixelCounts& counts) const;
+  // What the volume tests prove about the rays from sp to the light (light_volume.h):
+  // nothing can block them, one primitive blocks them all, or neither.
+  enum class Certificate { kNone, kLit, kBlocked };
+  Certificate Certify(int light, const ShadingPoint& sp, PixelCounts& counts) const;
   LightSampleSums SampleQuadLightPoint(int light, const ShadingPoint& sp, const Vec3& target,
                                        bool assume_visible, PixelCounts& counts) const;
   LightSampleSums SampleTarget(int light, const ShadingPoint& sp, const LightTarget& target,
@@ -144,6 +168,7 @@ class DirectLighting {
   const Scene& scene_;
   EffectSettings shadows_;
   LightSampling light_sampling_;
+  AutoSettings auto_settings_;
   std::vector<QuadLightCorners> light_corners_;  // per quad light, computed once
 };
 

@@ -2,6 +2,8 @@
 #include <adaptrace/util/errors.h>
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace adaptrace {
 
 void CheckImageSize(int width, int height, const std::string& what) {
@@ -29,6 +31,28 @@ double Film::MeanErrorEstimate() const {
   double sum = 0;
   for (float e : error_estimate_) sum += e;
   return error_estimate_.empty() ? 0.0 : sum / static_cast<double>(error_estimate_.size());
+}
+
+float Film::NestedErrorEstimate(Effect e, int x, int y) const {
+  if (!tracks(e)) return 0;
+  const double camera = std::max<uint32_t>(1, rays(x, y).camera);
+  return static_cast<float>(effect(e, x, y).estimated_error * kErrorUnit / (camera * camera));
+}
+
+double Film::MeanNestedErrorEstimate(Effect e) const {
+  double sum = 0;
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) sum += NestedErrorEstimate(e, x, y);
+  return size_ ? sum / static_cast<double>(size_) : 0.0;
+}
+
+void Film::EstimateFromNestedErrors() {
+  TrackErrorEstimate();
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x)
+      SetErrorEstimate(
+          x, y,
+          NestedErrorEstimate(Effect::kShadows, x, y) + NestedErrorEstimate(Effect::kGlossy, x, y));
 }
 
 RayCounts Film::TotalRays() const {

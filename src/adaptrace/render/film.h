@@ -54,6 +54,13 @@ class Film {
   float error_estimate(int x, int y) const { return error_estimate_[Index(x, y)]; }
   // The mean of the estimate over the image: the estimated relMSE of the whole image.
   double MeanErrorEstimate() const;
+  // The share of pixel (x, y)'s relMSE that a nested effect's auto points estimated (their
+  // sum over the pixel's camera samples, each carrying 1/n of the pixel): 0 when untracked.
+  float NestedErrorEstimate(Effect e, int x, int y) const;
+  double MeanNestedErrorEstimate(Effect e) const;
+  // Tracks the error estimate and sets it from the nested effects' shares (renders whose
+  // pixel domain has no estimate of its own).
+  void EstimateFromNestedErrors();
 
   RayCounts TotalRays() const;
   // Colour plus one layer per ray kind ("rays.camera", ...), per tracked effect

@@ -3,7 +3,9 @@
 #include <adaptrace/render/glossy_light_sampling.h>
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/light_sample.h>
+#include <adaptrace/render/lobe_gate.h>
 #include <adaptrace/render/materials.h>
+#include <adaptrace/render/nested_auto.h>
 #include <adaptrace/render/reflection_rays.h>
 #include <adaptrace/render/sample_streams.h>
 #include <adaptrace/render/sampling.h>
@@ -28,7 +30,13 @@ Vec3 OffsetRayOrigin(const SurfaceHit& hit, const Vec3& face_normal, const Vec3&
 Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
     : scene_(scene),
       settings_(settings),
-      direct_(scene, settings.shadows, settings.light_sampling),
+      direct_(scene, settings.shadows, settings.light_sampling,
+              settings.shadows.method == Method::kAuto
+                  ? NestedAutoSettings(settings, Effect::kShadows)
+                  : AutoSettings{}),
+      glossy_auto_(settings.glossy.method == Method::kAuto
+                       ? NestedAutoSettings(settings, Effect::kGlossy)
+                       : AutoSettings{}),
       draws_from_paths_(settings.shadows.method != Method::kBaseline ||
                         settings.glossy.method != Method::kBaseline),
       max_depth_(scene.description().max_depth) {
@@ -169,9 +177,9 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   }
   // Glossy ray j goes along lobe sample j and continues on path stream kGlossyPath + j.
   // Rays [begin, end) (at most kMaxSortedLobeSamples) into colours[0, end - begin).
-  const auto trace = [&](int begin, int end, Rgb* colours) {
+  const auto trace = [&](int begin, int end, Rgb* colours, SurfaceKey* keys = nullptr) {
     TraceLobeSamples(lobe, sp, face_normal, ray.time, state, random, begin, end, counts, colours,
-                     lights ? &*lights : nullptr);
+                     lights ? &*lights : nullptr, keys);
   };
   // Light samples [begin, end): what each adds into values[0, end - begin), their shadow
   // rays traced in packets (a sample that can add nothing shoots none).
@@ -258,6 +266,53 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       return lights > 0 ? lobe + light_sum / static_cast<float>(lights) : lobe;
     }
   } lobe_domain{trace, light_samples, lights.has_value()};
+  if (glossy.method == Method::kAuto) {
+    // Auto's sample k: lobe sample k and, with MIS, light sample k beside it. The pair's sum
+    // is one estimate of the reflection (S_lobe / n + S_light / n), so pairs are the
+    // samples the error is estimated over. The gate: an emitter in the lobe, or lobe rays
+    // that hit different surfaces (an edge in the reflection that a few rays may all miss
+    // on one side).
+    struct AutoLobe {
+      const decltype(trace)& trace_rays;
+      const decltype(light_samples)& light_rays;
+      bool mis;
+      Rgb reflective;
+      bool emitter_in_lobe;
+      SurfaceGate surfaces;
+      void DrawInto(int begin, int end, BlockedMean& mean) {
+        for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
+          const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
+          Rgb lobe[kMaxSortedLobeSamples], light[kMaxSortedLobeSamples];
+          SurfaceKey keys[kMaxSortedLobeSamples];
+          trace_rays(k0, k1, lobe, keys);
+          if (mis) light_rays(k0, k1, light);
+          for (int k = k0; k < k1; ++k) {
+            mean.Add(reflective * (mis ? lobe[k - k0] + light[k - k0] : lobe[k - k0]));
+            surfaces.Add(keys[k - k0]);
+          }
+        }
+      }
+      bool Gated() const { return emitter_in_lobe || surfaces.Differs(); }
+    } auto_lobe{trace,
+                light_samples,
+                lights.has_value(),
+                m.reflective,
+                EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent),
+                {}};
+    AutoSettings stopping = glossy_auto_;
+    if (lights) {  // pairs of rays: half the counts
+      stopping.min_samples = std::max(1, stopping.min_samples / 2);
+      stopping.max_samples = std::max(1, stopping.max_samples / 2);
+      stopping.gated_samples = std::max(stopping.min_samples, stopping.gated_samples / 2);
+    }
+    const AutoResult result = Auto(auto_lobe, stopping);
+    BasicEffectCounts<uint32_t>& glossy_counts = counts.effect(Effect::kGlossy);
+    glossy_counts.AddPoint(
+        static_cast<uint32_t>(result.samples) + (counts.glossy_light_rays - light_rays_before),
+        result.refined);
+    glossy_counts.AddError(result.error);
+    return result.colour;
+  }
   Refinement refinement;
   if (glossy.method == Method::kAdaptive) {
     refinement = AdaptiveGlossy(lobe_domain, glossy.rays, glossy.eps);

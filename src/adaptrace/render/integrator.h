@@ -9,6 +9,7 @@
 
 #include <adaptrace/accel/accelerator.h>
 #include <adaptrace/accel/ray.h>
+#include <adaptrace/adaptive/surface_gate.h>
 #include <adaptrace/render/direct_lighting.h>
 #include <adaptrace/render/ray_counts.h>
 #include <adaptrace/render/scene.h>
@@ -139,11 +140,12 @@ class Integrator {
   // point's lobe samples leave one origin, so they are traced and shaded as packets, each of
   // samples that lie close together in the lobe (SortLobeSamples).
   // With `lights` (MIS), the emission a ray finds on a light is weighted by
-  // lights->LobeWeight.
+  // lights->LobeWeight. With `keys`, what each ray hit into keys[0, end - begin) (--glossy
+  // auto's gate).
   void TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& sp, const Vec3& face_normal,
                         float time, const PathState& state, const RandomStream& random, int begin,
                         int end, PixelCounts& counts, Rgb* colours,
-                        const GlossyLights* lights = nullptr) const;
+                        const GlossyLights* lights = nullptr, SurfaceKey* keys = nullptr) const;
   // Glossy deeper on a path that already branched: the one continuation ray, traced as a
   // lane of TraceGlossyContinuations would be; kr times what it sees.
   Rgb TraceGlossyContinuation(const Ray& ray, const ShadingPoint& sp, const Vec3& face_normal,
@@ -169,6 +171,7 @@ class Integrator {
   const Scene& scene_;
   RenderSettings settings_;
   DirectLighting direct_;
+  AutoSettings glossy_auto_;  // --glossy auto's stopping (render/nested_auto.h)
   bool draws_from_paths_;
   int max_depth_;
   std::vector<MaterialPaths> material_paths_;

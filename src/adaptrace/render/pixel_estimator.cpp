@@ -28,6 +28,8 @@ PixelEstimator::PixelEstimator(const Scene& scene, const RenderSettings& setting
   auto_settings_.max_samples = auto_schedule_.max();
   auto_settings_.target_error = settings.target_error;
   auto_settings_.gated_samples = std::min(auto_schedule_.max(), 4 * auto_schedule_.first());
+  auto_settings_.variance_exponent =
+      VarianceExponentOf(settings.sampler != SampleSequence::kIndependent);
   for (Effect e : {Effect::kAa, Effect::kMotion, Effect::kDof})
     if (settings[e].method != Method::kBaseline) pixel_timer_mask_ |= EffectTimer::Bit(e);
 }
@@ -240,7 +242,7 @@ void PixelEstimator::AutoStep(int x, int y, AutoPixel& state) const {
     bool Gated() const { return state.gate.Differs(); }
   } domain{*this, x, y, pixel, state};
   if (state.point.count() == 0)
-    state.point.Start(domain, auto_schedule_);
+    state.point.Start(domain, auto_schedule_, auto_settings_.variance_exponent);
   else
     state.point.Continue(domain, auto_schedule_);
 }

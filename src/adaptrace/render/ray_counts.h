@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 namespace adaptrace {
@@ -32,12 +33,18 @@ struct BasicRayCounts {
 
 // One effect at the points that used it. A point is a pixel for aa, motion and dof, and a
 // shading point (seen against one quad light, for shadows) for shadows and glossy.
+// The `auto` methods of the nested domains (shadows, glossy) add the estimated relMSE of
+// each point's estimate, relative to the point's own value, in these units: fixed point, so
+// it sums like the other counts (a pixel's sum saturates at about 0.43).
+inline constexpr double kErrorUnit = 1e-10;
+
 template <typename T>
 struct BasicEffectCounts {
   T points = 0;   // points that sampled this effect
   T refined = 0;  // points whose adaptive test asked for more rays
   T rays = 0;     // rays shot for this effect
   uint32_t max_rays_per_point = 0;
+  T estimated_error = 0;  // sum of the auto points' estimated relMSE, in kErrorUnit
 
   // One point that used `rays` rays and was (or was not) refined.
   void AddPoint(uint32_t point_rays, bool was_refined) {
@@ -46,10 +53,19 @@ struct BasicEffectCounts {
     rays += point_rays;
     max_rays_per_point = std::max(max_rays_per_point, point_rays);
   }
+  // An auto point's estimated relMSE.
+  void AddError(float relmse) {
+    const double units = std::min(static_cast<double>(relmse) / kErrorUnit, 4e9);
+    const T add = units > 0 ? static_cast<T>(units) : T(0);
+    estimated_error = estimated_error > std::numeric_limits<T>::max() - add
+                          ? std::numeric_limits<T>::max()
+                          : T(estimated_error + add);
+  }
   template <typename U>
   BasicEffectCounts& operator+=(const BasicEffectCounts<U>& o) {
     points += o.points, refined += o.refined, rays += o.rays;
     max_rays_per_point = std::max(max_rays_per_point, o.max_rays_per_point);
+    estimated_error += o.estimated_error;
     return *this;
   }
 };
@@ -81,7 +97,7 @@ using RenderCounts = BasicSampleCounts<uint64_t>;  // a whole render
 
 // The sum of a few pixels' counts (a camera packet's), the same as adding them with +=.
 // Plain code for the compiler's vectoriser: a pixel's counts are read field by field from
-// its bytes (25 uint32 in a row), and every field is both summed and maximised, so an Add
+// its bytes (30 uint32 in a row), and every field is both summed and maximised, so an Add
 // is a few vector adds and maxima straight from the pixel's memory, with the running sums
 // in registers; Sum() takes the maxima where the counts want a maximum
 // (max_rays_per_point). Few pixels only: the sums are 32-bit like the pixels'.

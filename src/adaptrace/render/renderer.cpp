@@ -170,6 +170,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(
       [](EffectTicks sum, const EffectTicks& thread) { return sum += thread; }));
   result.cancelled = result.pixels_done < static_cast<size_t>(width) * height;
+  if (UsesNestedAuto(options.settings)) result.film.EstimateFromNestedErrors();
   return result;
 }
 

@@ -25,7 +25,10 @@ nlohmann::json EffectJson(Effect effect, const EffectSettings& settings,
   if (settings.method == Method::kSqm)
     json["settings"].update({{"sqm_depth", settings.sqm_depth}, {"sqm_reuse", settings.sqm_reuse}});
   // The auto pixel effects share one estimate: the pixel's, over position, time and lens.
-  if (settings.method == Method::kAuto && result.film.tracks_error_estimate())
+  // The nested ones (shadows, glossy) estimate their own share of it.
+  if (settings.method == Method::kAuto && (effect == Effect::kShadows || effect == Effect::kGlossy))
+    json["estimated_relmse"] = result.film.MeanNestedErrorEstimate(effect);
+  else if (settings.method == Method::kAuto && result.film.tracks_error_estimate())
     json["estimated_relmse"] = result.film.MeanErrorEstimate();
   return json;
 }

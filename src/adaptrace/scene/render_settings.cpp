@@ -16,13 +16,13 @@ const std::vector<NamedMethod>& MethodTable(Effect effect) {
       {"none", Method::kNone}, {"uniform", Method::kUniform}, {"stratified", Method::kStratified},
       {"sqm", Method::kSqm},   {"fum", Method::kFum},         {"tum", Method::kTum},
       {"auto", Method::kAuto}};
-  static const std::vector<NamedMethod> shadows = {{"hard", Method::kHard},
-                                                   {"uniform", Method::kUniform},
-                                                   {"sqm", Method::kSqm},
-                                                   {"fpm", Method::kFpm},
-                                                   {"tpm", Method::kTpm}};
-  static const std::vector<NamedMethod> glossy = {
-      {"mirror", Method::kMirror}, {"uniform", Method::kUniform}, {"adaptive", Method::kAdaptive}};
+  static const std::vector<NamedMethod> shadows = {
+      {"hard", Method::kHard}, {"uniform", Method::kUniform}, {"sqm", Method::kSqm},
+      {"fpm", Method::kFpm},   {"tpm", Method::kTpm},         {"auto", Method::kAuto}};
+  static const std::vector<NamedMethod> glossy = {{"mirror", Method::kMirror},
+                                                  {"uniform", Method::kUniform},
+                                                  {"adaptive", Method::kAdaptive},
+                                                  {"auto", Method::kAuto}};
   static const std::vector<NamedMethod> motion = {{"none", Method::kNone},
                                                   {"uniform", Method::kUniform},
                                                   {"jittered", Method::kJittered},
@@ -152,6 +152,10 @@ bool IsAdaptive(Method method) {
 bool UsesPixelAuto(const RenderSettings& settings) {
   return settings.aa.method == Method::kAuto || settings.motion.method == Method::kAuto ||
          settings.dof.method == Method::kAuto;
+}
+
+bool UsesNestedAuto(const RenderSettings& settings) {
+  return settings.shadows.method == Method::kAuto || settings.glossy.method == Method::kAuto;
 }
 
 void ValidateTargetError(float target_error, const std::string& where) {

@@ -32,7 +32,7 @@ enum class Method {
   kFpm,                 // full penumbra method (shadows)
   kTpm,                 // thresholded penumbra method (shadows)
   kAdaptive,            // glossy: 4 test rays then doubling; motion: 5 test times then full N
-  kAuto,                // aa, motion, dof: statistical stopping at a target error (auto_method.h)
+  kAuto,                // every effect: statistical stopping at a target error (auto_method.h)
   kNone = kBaseline,    // aa, motion, dof
   kHard = kBaseline,    // shadows
   kMirror = kBaseline,  // glossy
@@ -94,6 +94,9 @@ bool IsAdaptive(Method method);
 // Whether some pixel effect (aa, motion, dof) is `auto`: the pixel's estimator then decides
 // its camera samples over all of them at once.
 bool UsesPixelAuto(const RenderSettings& settings);
+// Whether a nested effect (shadows, glossy) is `auto`: its points then stop on their own
+// estimated error, and the film keeps a per-pixel estimate from them.
+bool UsesNestedAuto(const RenderSettings& settings);
 
 // "independent", "sobol": the names of --sampler and the scene files' "sampler".
 std::string_view SamplerName(SampleSequence sampler);
