@@ -1,6 +1,7 @@
-// adaptrace compare SCENE --effect EFFECT [--methods a,b,c] [--eps LIST] [--max N] --out DIR
-//                   [--reference-rays R] [--cache DIR | --no-cache] [--width W] [--height H]
-//                   [--threads N] [--seed S] [-q]
+// adaptrace compare SCENE --effect EFFECT [--methods a,b,c] [--eps LIST] [--target-error LIST]
+//                   [--max N] --out DIR [--reference-rays R] [--cache DIR | --no-cache]
+//                   [--width W] [--height H] [--sampler S] [--light-sampling L]
+//                   [--glossy-mis on|off] [--threads N] [--seed S] [-q]
 
 #include <adaptrace/render/film.h>
 #include <adaptrace/report/compare_report.h>
@@ -31,6 +32,7 @@ struct CompareArguments {
   std::string effect;
   std::vector<std::string> methods;
   std::vector<float> eps;
+  std::vector<float> target_errors;
   std::optional<int> max_rays;
   std::string out;
   int reference_rays = kDefaultReferenceRays;
@@ -40,6 +42,9 @@ struct CompareArguments {
   int threads = 0;
   std::string seed;  // parsed by ParseSeed
   bool quiet = false;
+  SamplingFlags sampling;
+  bool no_uniform_curve = false;
+  std::optional<int> curve_max;  // none: the runs' maximum
 };
 
 void RunCompare(const CompareArguments& args) {
@@ -51,6 +56,7 @@ void RunCompare(const CompareArguments& args) {
   request.effects = ParseCompareEffects(args.effect);
   request.methods = args.methods;
   request.eps = args.eps;
+  request.target_errors = args.target_errors;
   request.max_rays = args.max_rays;
   if (args.reference_rays < 1 || args.reference_rays > kMaxRaysPerPoint)
     throw InputError(fmt::format("--reference-rays: must be 1 to {}, got {}", kMaxRaysPerPoint,
@@ -62,6 +68,7 @@ void RunCompare(const CompareArguments& args) {
     const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
     return LoadSceneSource(args.scene);
   }();
+  ApplySamplingFlags(args.sampling, description.render);
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
   CheckImageSize(description.image.width, description.image.height,
@@ -78,6 +85,8 @@ void RunCompare(const CompareArguments& args) {
   job.description = std::move(description);
   job.out = args.out;
   job.reference.rays = args.reference_rays;
+  job.uniform_curve = !args.no_uniform_curve;
+  job.curve_max = CheckCurveMax(args.no_uniform_curve, args.curve_max);
   if (!args.no_cache)
     job.reference.cache_dir =
         args.cache.empty() ? DefaultReferenceCache(job.out) : std::filesystem::path(args.cache);
@@ -121,6 +130,8 @@ Command AddCompareCommand(CLI::App& app) {
       "  adaptrace compare builtin:fig11 --effect aa+glossy --out fig11   (a) aa only,\n"
       "      (b) glossy only, (c) both, (d) their combined heatmap\n"
       "  adaptrace compare scene.json --effect glossy --max 64 --reference-rays 512 --out g\n"
+      "  adaptrace compare builtin:fig3 --effect aa --target-error 1e-3,1e-4,1e-5 --out a\n"
+      "      (auto at three target errors beside the paper's methods)\n"
       "Then open report/index.html in a browser (it works from file://).\n"
       "Writes DIR/index.html, DIR/results.json, DIR/results.csv, a PNG and a heatmap PNG per\n"
       "run, DIR/reference.png and DIR/reference.exr. See docs/compare.md.");
@@ -140,6 +151,7 @@ Command AddCompareCommand(CLI::App& app) {
                    "Comma-separated eps values each adaptive method is run with (default: the "
                    "scene's)")
       ->delimiter(',');
+  AddTargetErrorsOption(compare, args->target_errors);
   compare->add_option("--max", args->max_rays,
                       "N of the uniform method and the maximum of adaptive ones (default: the "
                       "scene's rays for the effect)");
@@ -154,6 +166,8 @@ Command AddCompareCommand(CLI::App& app) {
   compare->add_flag("--no-cache", args->no_cache, "Render the reference and do not cache it");
   compare->add_option("--width", args->width, "Image width in pixels (overrides the scene)");
   compare->add_option("--height", args->height, "Image height in pixels (overrides the scene)");
+  AddSamplingOptions(compare, args->sampling);
+  AddUniformCurveOptions(compare, args->no_uniform_curve, args->curve_max);
   compare->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

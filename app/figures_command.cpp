@@ -1,4 +1,5 @@
-// adaptrace figures --out DIR [--only fig3,fig5] [--width W] [--height H]
+// adaptrace figures --out DIR [--only fig3,fig5] [--width W] [--height H] [--target-error LIST]
+//                   [--sampler S] [--light-sampling L] [--glossy-mis on|off]
 //                   [--reference-rays R] [--cache DIR | --no-cache] [--threads N] [--seed S] [-q]
 //
 // Every paper figure's comparison into DIR/<fig>/ and a gallery DIR/index.html linking them.
@@ -134,6 +135,10 @@ struct FiguresArguments {
   int threads = 0;
   std::string seed;  // parsed by ParseSeed
   bool quiet = false;
+  std::vector<float> target_errors;
+  SamplingFlags sampling;
+  bool no_uniform_curve = false;
+  std::optional<int> curve_max;  // none: the runs' maximum
 };
 
 // The run the gallery shows: the figure's own method at its own eps (methods layout), or
@@ -175,6 +180,7 @@ void RunFigures(const FiguresArguments& args) {
     job.scene = std::string(kBuiltinPrefix) + spec.name;
     job.name = spec.name;
     job.description = MakeBuiltinScene(spec.name);
+    ApplySamplingFlags(args.sampling, job.description.render);
     if (args.width) job.description.image.width = *args.width;
     if (args.height) job.description.image.height = *args.height;
     CheckImageSize(job.description.image.width, job.description.image.height,
@@ -182,7 +188,14 @@ void RunFigures(const FiguresArguments& args) {
     CompareRequest request;
     request.effects = ParseCompareEffects(spec.effect);
     request.methods = spec.methods;
+    // auto beside the paper's methods wherever the effect has one (the default methods
+    // include it already; a figure that lists its methods gets it added).
+    const bool methods_layout = request.effects.size() == 1;
+    if (methods_layout && !request.methods.empty() && HasAutoMethod(request.effects[0]))
+      request.methods.push_back("auto");
     request.eps = spec.eps;
+    if (methods_layout && HasAutoMethod(request.effects[0]))
+      request.target_errors = args.target_errors;
     job.plan = PlanComparison(job.description.render, request);
     CheckComparedEffectsHavePoints(job.description, job.plan);
     // The figures run one after the other: each must fit on its own.
@@ -192,6 +205,8 @@ void RunFigures(const FiguresArguments& args) {
     thumbnails.push_back(ThumbnailRun(job.plan, job.description.render));
     job.out = out / spec.name;
     job.reference.rays = args.reference_rays;
+    job.uniform_curve = !args.no_uniform_curve;
+    job.curve_max = CheckCurveMax(args.no_uniform_curve, args.curve_max);
     if (!args.no_cache)
       job.reference.cache_dir =
           args.cache.empty() ? DefaultReferenceCache(out) : std::filesystem::path(args.cache);
@@ -277,6 +292,9 @@ Command AddFiguresCommand(CLI::App& app) {
                       "Folder of cached references (default: $XDG_CACHE_HOME/adaptrace or "
                       "~/.cache/adaptrace)");
   figures->add_flag("--no-cache", args->no_cache, "Render the references and do not cache them");
+  AddTargetErrorsOption(figures, args->target_errors);
+  AddSamplingOptions(figures, args->sampling);
+  AddUniformCurveOptions(figures, args->no_uniform_curve, args->curve_max);
   figures->add_option("--threads", args->threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

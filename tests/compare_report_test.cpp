@@ -56,8 +56,10 @@ TEST(CompareCli, TinyCompareWritesAConsistentReportAndReusesTheReference) {
   const auto first = RunCli(arguments, folder);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_NE(first.out.find("reference: rendered"), std::string::npos) << first.out;
-  EXPECT_NE(first.err.find("[1/5] reference"), std::string::npos) << first.err;
-  EXPECT_NE(first.err.find("[5/5] tpm eps 0.05"), std::string::npos) << first.err;
+  // 4 runs, then the uniform curve at 1, 2, 4, 8 (16 is the uniform 16 run, reused).
+  EXPECT_NE(first.err.find("[1/9] reference"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("[5/9] tpm eps 0.05"), std::string::npos) << first.err;
+  EXPECT_NE(first.err.find("[9/9] curve uniform 8"), std::string::npos) << first.err;
   EXPECT_NE(first.err.find("ETA"), std::string::npos) << first.err;
 
   for (const char* file :
@@ -368,11 +370,12 @@ TEST(ComparePoints, EachEffectNeedsWhatItSamples) {
 TEST(ComparePlan, DefaultMethodsInThePapersOrderWithItsCaptions) {
   RenderSettings scene;
   scene.aa = {Method::kTum, 256, 0.05f};
-  const ComparePlan plan = PlanComparison(scene, {{Effect::kAa}, {}, {}, {}});
-  ASSERT_EQ(plan.runs.size(), 5u);
-  const char* const labels[] = {"none", "uniform 256", "sqm eps 0.05", "fum eps 0.05",
-                                "tum eps 0.05"};
-  const char* const captions[] = {"No antialiasing", "256 rays per pixel", "SQM", "FUM", "TUM"};
+  const ComparePlan plan = PlanComparison(scene, {{Effect::kAa}, {}, {}, {}, {}});
+  ASSERT_EQ(plan.runs.size(), 6u);
+  const char* const labels[] = {"none",         "uniform 256",  "sqm eps 0.05",
+                                "fum eps 0.05", "tum eps 0.05", "auto target 0.0002"};
+  const char* const captions[] = {
+      "No antialiasing", "256 rays per pixel", "SQM", "FUM", "TUM", "Auto"};
   for (size_t i = 0; i < plan.runs.size(); ++i) {
     EXPECT_EQ(plan.runs[i].run.label, labels[i]);
     EXPECT_EQ(plan.runs[i].caption, captions[i]);
@@ -387,8 +390,8 @@ TEST(ComparePlan, GivenMethodsAreSortedAndSweptOverEps) {
   RenderSettings scene;
   scene.shadows = {Method::kTpm, 256, 0.01f};
   scene.aa = {Method::kUniform, 4, 0.05f};  // other effects keep the scene's settings
-  const ComparePlan plan =
-      PlanComparison(scene, {{Effect::kShadows}, {"tpm", "uniform", "sqm"}, {0.05f, 0.01f}, 32});
+  const ComparePlan plan = PlanComparison(
+      scene, {{Effect::kShadows}, {"tpm", "uniform", "sqm"}, {0.05f, 0.01f}, 32, {}});
   ASSERT_EQ(plan.runs.size(), 5u);
   EXPECT_EQ(plan.runs[0].run.label, "uniform 32");
   EXPECT_EQ(plan.runs[1].run.label, "sqm eps 0.01");
@@ -410,7 +413,7 @@ TEST(ComparePlan, CombinationReferenceSamplesThePixelEffect) {
   scene.aa = {Method::kTum, 256, 0.05f};
   scene.glossy = {Method::kAdaptive, 256, 0.05f};
   scene.shadows = {Method::kUniform, 4, 0.01f};
-  const ComparePlan plan = PlanComparison(scene, {{Effect::kGlossy, Effect::kAa}, {}, {}, {}});
+  const ComparePlan plan = PlanComparison(scene, {{Effect::kGlossy, Effect::kAa}, {}, {}, {}, {}});
   EXPECT_EQ(plan.layout, CompareLayout::kCombination);
   EXPECT_EQ(plan.reference_effect, Effect::kAa);
   EXPECT_EQ(plan.reference_base.glossy.method, Method::kUniform);
@@ -432,10 +435,10 @@ TEST(ComparePlan, EffectsParseAndBadOnesAreRefused) {
   RenderSettings scene;
   scene.shadows = {Method::kUniform, 8, 0.01f};
   scene.glossy = {Method::kUniform, 8, 0.01f};
-  EXPECT_THROW(PlanComparison(scene, {{Effect::kShadows, Effect::kGlossy}, {}, {}, {}}),
+  EXPECT_THROW(PlanComparison(scene, {{Effect::kShadows, Effect::kGlossy}, {}, {}, {}, {}}),
                InputError);  // no pixel effect to converge the reference
   scene.aa = {Method::kTum, 16, 0.05f};
-  EXPECT_THROW(PlanComparison(scene, {{Effect::kMotion}, {"adaptive"}, {}, {}}),
+  EXPECT_THROW(PlanComparison(scene, {{Effect::kMotion}, {"adaptive"}, {}, {}, {}}),
                InputError);  // adaptive aa and motion cannot be combined
 }
 

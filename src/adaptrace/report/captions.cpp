@@ -90,6 +90,8 @@ std::string MethodCaption(Effect e, Method m, int rays) {
       return fmt::format("{} jittered {}", rays, RaysPhrase(e));
     case Method::kAdaptive:
       return "Adaptive";
+    case Method::kAuto:
+      return "Auto";
     default:
       return Upper(MethodName(e, m));
   }
@@ -152,6 +154,7 @@ std::string SettingsSummary(const RenderSettings& settings) {
     if (s.method == Method::kBaseline) continue;
     std::string part = fmt::format("{} {} {}", EffectName(e), MethodName(e, s.method), s.rays);
     if (IsAdaptive(s.method)) part += fmt::format(" eps {}", s.eps);
+    if (s.method == Method::kAuto) part += fmt::format(" target {}", settings.target_error);
     if (s.method == Method::kSqm)
       part += fmt::format(" depth {}{}", s.sqm_depth, s.sqm_reuse ? " reuse" : "");
     parts.push_back(part);

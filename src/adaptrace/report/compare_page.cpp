@@ -4,6 +4,7 @@
 #include <adaptrace/report/compare_results.h>
 #include <adaptrace/report/report_format.h>
 #include <adaptrace/report/svg_plot.h>
+#include <adaptrace/report/uniform_curve.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -41,7 +42,7 @@ std::vector<PlotSeries> ErrorSeries(const CompareReport& report, bool by_time, i
       const Method m = report.plan.layout == CompareLayout::kMethods
                            ? run.run.settings[report.plan.effects[0]].method
                            : Method::kAdaptive;
-      std::string colour = m == Method::kBaseline       ? "#888888"
+      std::string colour = m == Method::kBaseline  ? "#888888"
                            : m == Method::kUniform ? "#222222"
                                                    : kPalette[palette++ % 8];
       series.push_back({run.family, colour, {}});
@@ -56,14 +57,34 @@ std::vector<PlotSeries> ErrorSeries(const CompareReport& report, bool by_time, i
         fmt::format("({}) {}: {} {}, relMSE {}", run.letter, run.run.label,
                     by_time ? FormatSeconds(x) : GroupedNumber(r.counts.rays.total()),
                     by_time ? "" : "rays", SciNumber(r.errors.rel_mse));
-    points[it->second].push_back({run.eps.value_or(0),
-                                  {x, r.errors.rel_mse, label,
-                                   run.eps ? fmt::format("\u03b5 {}", *run.eps) : std::string()}});
+    const std::string tag = run.eps            ? fmt::format("\u03b5 {}", *run.eps)
+                            : run.target_error ? fmt::format("target {}", *run.target_error)
+                                               : std::string();
+    points[it->second].push_back(
+        {run.eps.value_or(run.target_error.value_or(0)), {x, r.errors.rel_mse, label, tag}});
   }
   for (size_t s = 0; s < series.size(); ++s) {
     std::stable_sort(points[s].begin(), points[s].end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
     for (auto& [eps, p] : points[s]) series[s].points.push_back(std::move(p));
+  }
+  // The uniform curve the equal-error speedups are read off, dashed.
+  const UniformCurve& curve = report.curve;
+  if (!curve.points.empty()) {
+    PlotSeries line{fmt::format("{} curve", MethodName(curve.effect, curve.method)), "#777777", {}};
+    line.dashed = true;
+    for (const CurvePoint& p : curve.points) {
+      const double x = by_time ? p.seconds : p.rays;
+      if (!(p.rel_mse > 0) || !(x > 0)) continue;
+      line.points.push_back(
+          {x, p.rel_mse,
+           fmt::format("{} {} {}: {} {}, relMSE {}", MethodName(curve.effect, curve.method),
+                       p.rays_per_point, RaysPhrase(curve.effect),
+                       by_time ? FormatSeconds(x) : GroupedNumber(static_cast<uint64_t>(x)),
+                       by_time ? "" : "rays", SciNumber(p.rel_mse)),
+           ""});
+    }
+    series.push_back(std::move(line));
   }
   return series;
 }
@@ -110,12 +131,18 @@ std::string Td(const std::string& key, const std::string& shown, const std::stri
 }
 
 std::string ResultsTable(const CompareReport& report) {
+  // Wrapped: a wide table scrolls inside the page rather than widening it.
   std::string html =
-      "<table id=\"results\">\n<thead><tr>"
+      "<div class=\"table-scroll\"><table id=\"results\">\n<thead><tr>"
       "<th data-key=\"letter\">Fig.</th><th data-key=\"label\">Run</th>"
       "<th data-key=\"method\">Method</th><th data-key=\"eps\">\u03b5</th>"
       "<th data-key=\"max_rays\">Max rays</th><th data-key=\"time_s\">Time (s)</th>"
-      "<th data-key=\"speedup\">Speedup</th><th data-key=\"rays\">Rays</th>"
+      "<th data-key=\"speedup\">Speedup</th>"
+      "<th data-key=\"equal_error_speedup\" title=\"the uniform curve's time at the run's "
+      "relMSE / the run's time; ~ extrapolated\">Equal-error speedup</th>"
+      "<th data-key=\"equal_error_ray_ratio\" title=\"the uniform curve's rays at the run's "
+      "relMSE / the run's rays; ~ extrapolated\">Equal-error rays</th>"
+      "<th data-key=\"rays\">Rays</th>"
       "<th data-key=\"rays_per_pixel\">Rays/pixel</th><th data-key=\"mrays_per_s\">Mrays/s</th>"
       "<th data-key=\"refined_fraction\">Refined</th><th data-key=\"relmse\">relMSE</th>"
       "<th data-key=\"rmse\">RMSE</th><th data-key=\"psnr\">PSNR (dB)</th>"
@@ -144,6 +171,13 @@ std::string ResultsTable(const CompareReport& report) {
     html += Td("time_s", time, ExactNumber(r.seconds));
     html += speedup ? Td("speedup", fmt::format("{:.2f}\u00d7", *speedup), ExactNumber(*speedup))
                     : Td("speedup", "\u2014", "");
+    for (const bool rays : {false, true}) {
+      const char* key = rays ? "equal_error_ray_ratio" : "equal_error_speedup";
+      const auto value = rays ? EqualErrorRayRatio(report, i) : EqualErrorSpeedup(report, i);
+      std::string shown = EqualErrorText(report, i, rays);  // "~3.21x": x as the speedup's ×
+      if (value) shown = shown.substr(0, shown.size() - 1) + "\u00d7";
+      html += Td(key, shown.empty() ? "\u2014" : shown, value ? ExactNumber(*value) : "");
+    }
     html +=
         Td("rays", GroupedNumber(r.counts.rays.total()), fmt::format("{}", r.counts.rays.total()));
     html += Td("rays_per_pixel", fmt::format("{:.1f}", r.rays_per_pixel),
@@ -158,7 +192,7 @@ std::string ResultsTable(const CompareReport& report) {
     html += Td("ssim", fmt::format("{:.4f}", r.errors.ssim), ExactNumber(r.errors.ssim));
     html += "</tr>\n";
   }
-  html += "</tbody>\n</table>\n";
+  html += "</tbody>\n</table></div>\n";
   return html;
 }
 
@@ -220,6 +254,18 @@ std::string CompareReportHtml(const CompareReport& report) {
       report.plan.layout == CompareLayout::kMethods
           ? "the uniform run's time divided by the run's time"
           : "not given: a combination has no uniform run");
+  if (!report.curve.points.empty())
+    html += fmt::format(
+        "<p class=\"meta\" id=\"equal-error-note\">Equal-error speedup: the time {} {} "
+        "needs for the run's relMSE, read off its curve ({} renders, 1 to {} {}, dashed in the "
+        "plots; log-log interpolation between its points) divided by the run's time; "
+        "equal-error rays likewise in rays. \u201c~\u201d: the run's error is outside the "
+        "curve, extrapolated along its end segment; \u201cbeyond the curve\u201d: no "
+        "falling segment to extrapolate along. Unlike the speedup, it does not reward a method "
+        "for stopping early at a larger error.</p>\n",
+        MethodName(report.curve.effect, report.curve.method), EffectTitle(report.curve.effect),
+        report.curve.points.size(), report.curve.points.back().rays_per_point,
+        RaysPhrase(report.curve.effect));
   if (!report.caption.empty())
     html += fmt::format("<p class=\"caption\">{}</p>\n", HtmlEscape(report.caption));
 

@@ -45,31 +45,65 @@ void CheckRays(int rays) {
         fmt::format("--max: the ray count must be 1 to {}, got {}", kMaxRaysPerPoint, rays));
 }
 
+// A sweep list (--eps, --target-error): each value valid and listed once, in increasing order.
+std::vector<float> SweepList(std::vector<float> list, const char* flag, bool positive) {
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (!std::isfinite(list[i]) || list[i] < 0 || (positive && list[i] == 0))
+      throw InputError(fmt::format("{}: {} must be a number {} 0, got {}", flag,
+                                   positive ? "a target error (a relMSE such as 1e-4)" : "eps",
+                                   positive ? ">" : ">=", list[i]));
+    for (size_t j = 0; j < i; ++j)
+      if (list[j] == list[i])
+        throw InputError(fmt::format("{}: {} is listed twice", flag, list[i]));
+  }
+  std::sort(list.begin(), list.end());
+  return list;
+}
+
 ComparePlan PlanMethods(const RenderSettings& scene_settings, const CompareRequest& request) {
   const Effect effect = request.effects.front();
   const EffectSettings& scene_effect = scene_settings[effect];
   const int max_rays = request.max_rays.value_or(scene_effect.rays);
   CheckRays(max_rays);
 
-  std::vector<float> eps_list = request.eps;
+  std::vector<float> eps_list = SweepList(request.eps, "--eps", false);
   if (eps_list.empty()) eps_list.push_back(scene_effect.eps);
-  for (size_t i = 0; i < eps_list.size(); ++i) {
-    if (!std::isfinite(eps_list[i]) || eps_list[i] < 0)
-      throw InputError(fmt::format("--eps: eps must be a number >= 0, got {}", eps_list[i]));
-    for (size_t j = 0; j < i; ++j)
-      if (eps_list[j] == eps_list[i])
-        throw InputError(fmt::format("--eps: {} is listed twice", eps_list[i]));
-  }
-  std::sort(eps_list.begin(), eps_list.end());
+  std::vector<float> target_list = SweepList(request.target_errors, "--target-error", true);
+  if (!request.target_errors.empty() && !HasAutoMethod(effect))
+    throw InputError(fmt::format("--target-error: {} has no auto method (its methods are: {})",
+                                 EffectName(effect), JoinNames(MethodNames(effect))));
+  if (target_list.empty()) target_list.push_back(scene_settings.target_error);
 
-  // Methods in the order MethodNames lists them: off, uniform first, then adaptive ones.
+  // The settings of a run of `method`; throws InputError when they cannot be combined.
+  const auto settings_of = [&](Method method, std::optional<float> eps, std::optional<float> target,
+                               const std::string& label) {
+    RenderSettings settings = scene_settings;
+    settings[effect].method = method;
+    settings[effect].rays = max_rays;
+    if (eps) settings[effect].eps = *eps;
+    if (target) settings.target_error = *target;
+    ValidateRenderSettings(settings, fmt::format("compare run \"{}\"", label));
+    return settings;
+  };
+  const auto valid = [&](Method method) {
+    try {
+      settings_of(method, std::nullopt, std::nullopt, "");
+      return true;
+    } catch (const InputError&) {
+      return false;
+    }
+  };
+
+  // Methods in the order MethodNames lists them: off, uniform first, then adaptive ones,
+  // then auto.
   const std::vector<std::string_view> names = MethodNames(effect);
   std::vector<std::string_view> chosen;
   if (request.methods.empty()) {
     for (std::string_view name : names) {
       const Method m = *ParseMethod(effect, name);
-      // auto (issue 20) joins the default runs with its target-error sweep, not yet.
-      if (m != Method::kStratified && m != Method::kJittered && m != Method::kAuto)
+      // auto joins unless the scene's other pixel effects use a paper method it cannot be
+      // combined with (asked for by name, that is an error instead).
+      if (m != Method::kStratified && m != Method::kJittered && (m != Method::kAuto || valid(m)))
         chosen.push_back(name);
     }
   } else {
@@ -84,43 +118,50 @@ ComparePlan PlanMethods(const RenderSettings& scene_settings, const CompareReque
     for (std::string_view name : names)
       if (seen.count(std::string(name))) chosen.push_back(name);
   }
-  const bool any_adaptive = std::any_of(chosen.begin(), chosen.end(), [&](std::string_view n) {
-    return IsAdaptive(*ParseMethod(effect, n));
-  });
-  if (!request.eps.empty() && !any_adaptive)
+  const auto any = [&](auto predicate) {
+    return std::any_of(chosen.begin(), chosen.end(),
+                       [&](std::string_view n) { return predicate(*ParseMethod(effect, n)); });
+  };
+  if (!request.eps.empty() && !any([](Method m) { return IsAdaptive(m); }))
     throw InputError(fmt::format("--eps: none of the methods ({}) is adaptive", JoinNames(chosen)));
+  if (!request.target_errors.empty() && !any([](Method m) { return m == Method::kAuto; }))
+    throw InputError(
+        fmt::format("--target-error: none of the methods ({}) is auto", JoinNames(chosen)));
 
   ComparePlan plan;
   plan.layout = CompareLayout::kMethods;
   plan.effects = {effect};
   plan.reference_effect = effect;
   plan.reference_base = scene_settings;
-  const auto add = [&](Method method, std::string label, std::optional<float> eps) {
-    RenderSettings settings = scene_settings;
-    settings[effect].method = method;
-    settings[effect].rays = max_rays;
-    if (eps) settings[effect].eps = *eps;
-    ValidateRenderSettings(settings, fmt::format("compare run \"{}\"", label));
+  const auto add = [&](Method method, std::string label, std::optional<float> eps,
+                       std::optional<float> target) {
     PlannedRun run;
+    run.run.settings = settings_of(method, eps, target, label);
     run.letter = CaptionLetter(plan.runs.size());
     run.method = std::string(MethodName(effect, method));
     run.eps = eps;
+    run.target_error = target;
     run.max_rays = method == Method::kBaseline ? 0 : max_rays;
     run.family = run.method;
     run.caption = MethodCaption(effect, method, max_rays);
     if (eps && eps_list.size() > 1) run.caption += fmt::format(", \u03b5 = {}", *eps);
+    if (target && target_list.size() > 1) run.caption += fmt::format(", target relMSE {}", *target);
     run.file_stem = FileStem(run.letter, label);
-    run.run = {std::move(label), settings};
+    run.run.label = std::move(label);
     plan.runs.push_back(std::move(run));
   };
   for (std::string_view name : chosen) {
     const Method method = *ParseMethod(effect, name);
     if (method == Method::kBaseline)
-      add(method, std::string(name), std::nullopt);
+      add(method, std::string(name), std::nullopt, std::nullopt);
+    else if (method == Method::kAuto)
+      for (float target : target_list)
+        add(method, fmt::format("{} target {}", name, target), std::nullopt, target);
     else if (!IsAdaptive(method))
-      add(method, fmt::format("{} {}", name, max_rays), std::nullopt);
+      add(method, fmt::format("{} {}", name, max_rays), std::nullopt, std::nullopt);
     else
-      for (float eps : eps_list) add(method, fmt::format("{} eps {}", name, eps), eps);
+      for (float eps : eps_list)
+        add(method, fmt::format("{} eps {}", name, eps), eps, std::nullopt);
   }
   return plan;
 }
@@ -137,6 +178,8 @@ ComparePlan PlanCombination(const RenderSettings& scene_settings, const CompareR
         EffectName(a), EffectName(b)));
   if (!request.eps.empty())
     throw InputError("--eps: a combination uses each effect's eps from the scene");
+  if (!request.target_errors.empty())
+    throw InputError("--target-error: a combination uses the scene's target error");
 
   RenderSettings both = scene_settings;
   if (!request.methods.empty()) {
@@ -202,6 +245,8 @@ ComparePlan PlanCombination(const RenderSettings& scene_settings, const CompareR
 }
 
 }  // namespace
+
+bool HasAutoMethod(Effect effect) { return ParseMethod(effect, "auto").has_value(); }
 
 std::vector<Effect> ParseCompareEffects(const std::string& text) {
   std::vector<std::string> known;

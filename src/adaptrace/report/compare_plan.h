@@ -26,7 +26,13 @@ struct CompareRequest {
                                      // all but stratified/jittered; combination: one per effect
   std::vector<float> eps;            // methods layout: eps sweep of the adaptive methods
   std::optional<int> max_rays;       // N of uniform methods, the maximum of adaptive ones
+  std::vector<float> target_errors;  // methods layout: target-error sweep of the auto runs
+                                     // (empty: the scene's render.target_error)
 };
+
+// Whether `effect` has an `auto` method (MethodNames lists it): the default runs include
+// it, and --target-error sweeps it. Effects without one simply have no auto run.
+bool HasAutoMethod(Effect effect);
 
 // "aa" -> {aa}; "aa+glossy" -> {aa, glossy}. Throws InputError naming the valid effects.
 std::vector<Effect> ParseCompareEffects(const std::string& text);
@@ -35,9 +41,10 @@ struct PlannedRun {
   MethodRun run;       // label ("tum eps 0.05") and the full settings
   std::string letter;  // the paper's caption letter: "a", "b", ...
   std::string method;  // the compared effect's method name; combination: "aa tum + glossy adaptive"
-  std::optional<float> eps;  // adaptive runs of the methods layout
-  int max_rays = 0;          // the compared effect's rays (combination: the first effect's)
-  std::string family;        // curve of the plots: the method name (combination: the label)
+  std::optional<float> eps;           // adaptive runs of the methods layout
+  std::optional<float> target_error;  // auto runs of the methods layout
+  int max_rays = 0;       // the compared effect's rays (combination: the first effect's)
+  std::string family;     // curve of the plots: the method name (combination: the label)
   std::string caption;    // the paper's style: "TUM", "256 rays per pixel", "Only antialiasing TUM"
   std::string file_stem;  // "e-tum-eps-0.05": the run's PNG names
 };

@@ -12,7 +12,10 @@ double EstimatedCost(const RenderSettings& settings) {
   for (Effect e : kAllEffects) {
     const EffectSettings& s = settings[e];
     if (s.method == Method::kBaseline) continue;
-    cost *= IsAdaptive(s.method) ? 1 + s.rays / 20.0 : s.rays;
+    // auto spends more than the paper's probes where the error is high: a guess between.
+    cost *= IsAdaptive(s.method)        ? 1 + s.rays / 20.0
+            : s.method == Method::kAuto ? 1 + s.rays / 8.0
+                                        : s.rays;
   }
   return cost;
 }

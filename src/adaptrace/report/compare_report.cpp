@@ -57,13 +57,22 @@ std::string CompareSummaryText(const CompareReport& report, const std::filesyste
     const MethodResult& r = report.results[i];
     const auto speedup = Speedup(report, i);
     text += fmt::format(
-        "  ({}) {:<{}} {:>10} {:>9} {:>12} rays {:>8.1f}/px  relMSE {:<10} PSNR {:<6} SSIM "
-        "{:.4f}\n",
+        "  ({}) {:<{}} {:>10} {:>9} {:>16} {:>12} rays {:>8.1f}/px  relMSE {:<10} PSNR {:<6} "
+        "SSIM {:.4f}\n",
         report.plan.runs[i].letter, report.plan.runs[i].run.label, label_width,
         FormatSeconds(r.seconds), speedup ? fmt::format("{:.2f}x", *speedup) : std::string(),
+        report.curve.points.empty() ? std::string() : "eq " + EqualErrorText(report, i, false),
         r.counts.rays.total(), r.rays_per_pixel, SciNumber(r.errors.rel_mse),
         std::isfinite(r.errors.psnr) ? fmt::format("{:.2f}", r.errors.psnr) : std::string("inf"),
         r.errors.ssim);
+  }
+  if (!report.curve.points.empty()) {
+    const CurvePoint& best = report.curve.points.back();
+    text += fmt::format(
+        "  equal-error speedup (eq): against {} {} at {} points, 1 to {} rays per point (best "
+        "relMSE {}); ~ = extrapolated\n",
+        EffectName(report.curve.effect), MethodName(report.curve.effect, report.curve.method),
+        report.curve.points.size(), best.rays_per_point, SciNumber(best.rel_mse));
   }
   const size_t images =
       2 * report.results.size() + 1 + (report.plan.layout == CompareLayout::kCombination ? 1 : 0);
@@ -84,6 +93,7 @@ void PlanProgress(const CompareJob& job, const RenderOptions& options, ComparePr
                     : EstimatedCost(ReferenceSettings(
                           job.plan.reference_base, job.plan.reference_effect, job.reference.rays)));
   for (const PlannedRun& run : job.plan.runs) progress.Plan(EstimatedCost(run.run.settings));
+  for (const MethodRun& run : CurveRuns(job)) progress.Plan(EstimatedCost(run.settings));
 }
 
 CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
@@ -130,6 +140,10 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
                                   [&](int, int, const std::string& label) {
                                     if (progress) progress->Begin(prefix + label);
                                   });
+  report.curve = MeasureUniformCurve(job, scene, reference.image, report.results, options,
+                                     [&](const std::string& label) {
+                                       if (progress) progress->Begin(prefix + label);
+                                     });
   if (progress) progress->End();
   WriteCompareReport(job.out, report);
   return report;

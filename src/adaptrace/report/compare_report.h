@@ -13,6 +13,7 @@
 #include <adaptrace/report/compare_plan.h>
 #include <adaptrace/report/compare_progress.h>
 #include <adaptrace/report/method_comparison.h>
+#include <adaptrace/report/uniform_curve.h>
 #include <adaptrace/scene/scene_description.h>
 
 #include <filesystem>
@@ -42,6 +43,7 @@ struct CompareReport {
   ComparePlan plan;
   CompareReference reference;
   std::vector<MethodResult> results;  // one per plan.runs, same order
+  UniformCurve curve;                 // methods layout: the uniform curve (uniform_curve.h)
   int threads = 0;
   uint64_t seed = 0;
 };
@@ -55,7 +57,22 @@ struct CompareJob {
   ReferenceOptions reference;
   std::filesystem::path out;
   std::string title, caption, heatmap_caption;
+  // The uniform curve (methods layout only): rendered unless off, up to curve_max rays per
+  // point (0: the largest max_rays of the runs).
+  bool uniform_curve = true;
+  int curve_max = 0;
 };
+
+// The curve renders a job makes: the ladder of CurveSettings, less those that are one of
+// the planned runs (whose result is reused). Empty for a combination or with the curve off.
+std::vector<MethodRun> CurveRuns(const CompareJob& job);
+
+// Renders the job's curve (CurveRuns, `begin(label)` before each) and measures it against
+// `reference`, taking the points that are planned runs from `results`.
+UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, const Image& reference,
+                                 const std::vector<MethodResult>& results,
+                                 const RenderOptions& options,
+                                 const std::function<void(const std::string&)>& begin);
 
 // Plans the job's renders (reference: cost 0 when cached) on `progress`.
 void PlanProgress(const CompareJob& job, const RenderOptions& options, CompareProgress& progress);
@@ -67,6 +84,15 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
 
 // Speedup of each result: the uniform run's seconds / its seconds (empty without a uniform run).
 std::optional<double> Speedup(const CompareReport& report, size_t run);
+
+// The run's equal-error cost on the report's uniform curve (kind kNone without a curve).
+EqualError RunEqualError(const CompareReport& report, size_t run);
+// The curve's time at the run's error / the run's time, and the same in rays; empty when
+// the curve gives no number (kNone, kBeyond).
+std::optional<double> EqualErrorSpeedup(const CompareReport& report, size_t run);
+std::optional<double> EqualErrorRayRatio(const CompareReport& report, size_t run);
+// "3.21x", "~3.21x" (extrapolated), "beyond the curve", "" (no curve), for text and pages.
+std::string EqualErrorText(const CompareReport& report, size_t run, bool rays);
 
 // The page heading: the report's title, else "compare SCENE: EFFECT".
 std::string ReportTitle(const CompareReport& report);

@@ -47,6 +47,23 @@ nlohmann::ordered_json CompareRunJson(const CompareReport& report, size_t i) {
   row["speedup"] = speedup ? JsonNumber(*speedup) : Json(nullptr);
   row["image"] = RunImageFile(run);
   row["heatmap"] = RunHeatmapFile(run);
+  // After the keys that were there before the curve, so CSV columns keep their places.
+  row["target_error"] =
+      run.target_error ? Json(std::stod(fmt::format("{}", *run.target_error))) : Json(nullptr);
+  // The auto methods' own estimate of the image's relMSE (the stats' estimated_relmse).
+  row["estimated_relmse"] =
+      r.film.tracks_error_estimate() ? JsonNumber(r.film.MeanErrorEstimate()) : Json(nullptr);
+  const EqualError eq = RunEqualError(report, i);
+  const bool has_cost =
+      eq.kind == EqualErrorKind::kInterpolated || eq.kind == EqualErrorKind::kExtrapolated;
+  const auto eq_speedup = EqualErrorSpeedup(report, i);
+  const auto eq_rays = EqualErrorRayRatio(report, i);
+  row["equal_error"] =
+      eq.kind == EqualErrorKind::kNone ? Json(nullptr) : Json(EqualErrorKindName(eq.kind));
+  row["equal_error_time_s"] = has_cost ? JsonNumber(eq.seconds) : Json(nullptr);
+  row["equal_error_rays"] = has_cost ? JsonNumber(eq.rays) : Json(nullptr);
+  row["equal_error_speedup"] = eq_speedup ? JsonNumber(*eq_speedup) : Json(nullptr);
+  row["equal_error_ray_ratio"] = eq_rays ? JsonNumber(*eq_rays) : Json(nullptr);
   return row;
 }
 
@@ -89,6 +106,21 @@ nlohmann::ordered_json CompareResultsJson(const CompareReport& report) {
   Json runs = Json::array();
   for (size_t i = 0; i < report.results.size(); ++i) runs.push_back(CompareRunJson(report, i));
   json["runs"] = runs;
+  if (report.curve.points.empty()) {
+    json["uniform_curve"] = nullptr;
+  } else {
+    const UniformCurve& curve = report.curve;
+    Json points = Json::array();
+    for (const CurvePoint& p : curve.points)
+      points.push_back({{"rays_per_point", p.rays_per_point},
+                        {"rays", p.rays},
+                        {"time_s", p.seconds},
+                        {"relmse", JsonNumber(p.rel_mse)}});
+    json["uniform_curve"] = {{"effect", std::string(EffectName(curve.effect))},
+                             {"method", std::string(MethodName(curve.effect, curve.method))},
+                             {"settings", SettingsSummary(curve.base)},
+                             {"points", points}};
+  }
   if (report.plan.layout == CompareLayout::kCombination) {
     json["combined_heatmap"] = kCombinedHeatmapFile;
     json["combined_heatmap_caption"] =

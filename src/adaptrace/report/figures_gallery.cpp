@@ -48,12 +48,24 @@ std::string GalleryHtml(const std::vector<GalleryEntry>& entries, double seconds
           if (!run.contains(key) || run[key].is_null()) return "\u2014";
           return fmt::format(fmt::runtime(format), run[key].get<double>());
         };
+        // Beside the paper's speedup, the equal-error one: "~" extrapolated off the curve.
+        std::string equal = number("equal_error_speedup", "{:.1f}\u00d7");
+        const std::string kind =
+            run.contains("equal_error") && run["equal_error"].is_string() ? run["equal_error"] : "";
+        if (kind == "extrapolated") equal = "~" + equal;
+        if (kind == "beyond the curve") equal = "beyond the curve";
         html += fmt::format(
             "<tr class=\"run\"><td>({})</td><td>{}</td><td class=\"num\">{}</td>"
-            "<td class=\"num\">relMSE {}</td><td class=\"num\">{}</td></tr>\n",
+            "<td class=\"num\">relMSE {}</td><td class=\"num\" title=\"speedup over uniform "
+            "{}\">{}</td><td class=\"num\" title=\"equal-error speedup over the uniform "
+            "curve\">eq. {}</td></tr>\n",
             HtmlEscape(run.value("letter", "")), HtmlEscape(run.value("caption", "")),
             FormatSeconds(run.value("time_s", 0.0)), number("relmse", "{:.2e}"),
-            number("speedup", "{:.1f}\u00d7"));
+            HtmlEscape(e.summary.contains("speedup_baseline") &&
+                               e.summary["speedup_baseline"].is_string()
+                           ? e.summary["speedup_baseline"].get<std::string>()
+                           : std::string()),
+            number("speedup", "{:.1f}\u00d7"), HtmlEscape(equal));
       }
       html += "</tbody></table>\n";
     }

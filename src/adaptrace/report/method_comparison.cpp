@@ -33,6 +33,10 @@ std::string SettingsKey(const RenderSettings& settings) {
   if (settings.light_sampling != LightSampling::kArea)
     key += fmt::format("light_sampling:{};", LightSamplingName(settings.light_sampling));
   if (settings.glossy_mis) key += "glossy_mis:on;";
+  // The target error changes only what auto methods do.
+  bool any_auto = false;
+  for (Effect e : kAllEffects) any_auto = any_auto || settings[e].method == Method::kAuto;
+  if (any_auto) key += fmt::format("target_error:{};", settings.target_error);
   return key;
 }
 

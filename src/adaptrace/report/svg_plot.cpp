@@ -156,15 +156,16 @@ std::string LogPlotSvg(const std::string& id, const std::string& title, const st
       for (const PlotPoint& p : s.points)
         points += fmt::format("{:.1f},{:.1f} ", ax.Map(p.x, x0, x1), ay.Map(p.y, y0, y1));
       points.pop_back();
-      svg +=
-          fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n",
-                      points, s.colour);
+      svg += fmt::format(
+          "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>\n", points,
+          s.colour, s.dashed ? " stroke-dasharray=\"6 4\"" : "");
     }
     for (const PlotPoint& p : s.points)
       svg += fmt::format(
-          "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4.5\" fill=\"{}\" stroke=\"#fff\" "
+          "<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"{}\" fill=\"{}\" stroke=\"#fff\" "
           "stroke-width=\"1\"><title>{}</title></circle>\n",
-          ax.Map(p.x, x0, x1), ay.Map(p.y, y0, y1), s.colour, HtmlEscape(p.label));
+          ax.Map(p.x, x0, x1), ay.Map(p.y, y0, y1), s.dashed ? "2.5" : "4.5", s.colour,
+          HtmlEscape(p.label));
     if (s.points.size() > 1)
       for (const PlotPoint& p : s.points)
         if (!p.tag.empty())
@@ -173,10 +174,11 @@ std::string LogPlotSvg(const std::string& id, const std::string& title, const st
               ax.Map(p.x, x0, x1) + 6, ay.Map(p.y, y0, y1) - 6, s.colour, HtmlEscape(p.tag));
     const double ly = y1 + 8 + 20 * legend_row++;
     svg += fmt::format(
-        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"/>"
+        "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"{8}/>"
         "<circle cx=\"{4}\" cy=\"{1}\" r=\"4.5\" fill=\"{3}\"/>"
         "<text x=\"{5}\" y=\"{6}\">{7}</text>\n</g>\n",
-        x1 + 14, ly, x1 + 40, s.colour, x1 + 27, x1 + 48, ly + 4, HtmlEscape(s.name));
+        x1 + 14, ly, x1 + 40, s.colour, x1 + 27, x1 + 48, ly + 4, HtmlEscape(s.name),
+        s.dashed ? " stroke-dasharray=\"6 4\"" : "");
   }
   if (hidden > 0)
     svg += fmt::format(

@@ -16,6 +16,7 @@ struct PlotPoint {
 struct PlotSeries {
   std::string name, colour;
   std::vector<PlotPoint> points;  // drawn as a polyline in this order when more than one
+  bool dashed = false;            // a dashed line with small markers (a reference curve)
 };
 
 // How the x axis's tick values read: "2 s", "1.5M", "0.01".
