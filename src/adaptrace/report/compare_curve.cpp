@@ -50,7 +50,7 @@ std::vector<MethodRun> CurveRuns(const CompareJob& job) {
 
 UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, const Image& reference,
                                  const std::vector<MethodResult>& results,
-                                 const RenderOptions& options,
+                                 const FeatureReference& feature, const RenderOptions& options,
                                  const std::function<void(const std::string&)>& begin) {
   UniformCurve curve;
   const std::vector<RenderSettings> ladder = CurveLadderSettings(job);
@@ -60,8 +60,9 @@ UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, cons
   curve.method = CurveMethod(e);
   curve.base = ladder.front();
   const auto point = [&](const RenderSettings& settings, const MethodResult& r) {
-    return CurvePoint{settings[e].rays, static_cast<double>(r.counts.rays.total()), r.seconds,
-                      r.errors.rel_mse};
+    return CurvePoint{
+        settings[e].rays, static_cast<double>(r.counts.rays.total()), r.seconds, r.errors.rel_mse,
+        feature.present() ? MeasureFeature(r.image, reference, feature).rel_mse : -1.0};
   };
   for (const RenderSettings& settings : ladder) {
     const int same = SameRun(job.plan, settings);

@@ -146,7 +146,16 @@ std::string ResultsTable(const CompareReport& report) {
       "<th data-key=\"rays_per_pixel\">Rays/pixel</th><th data-key=\"mrays_per_s\">Mrays/s</th>"
       "<th data-key=\"refined_fraction\">Refined</th><th data-key=\"relmse\">relMSE</th>"
       "<th data-key=\"rmse\">RMSE</th><th data-key=\"psnr\">PSNR (dB)</th>"
-      "<th data-key=\"ssim\">SSIM</th></tr></thead>\n<tbody>\n";
+      "<th data-key=\"ssim\">SSIM</th>";
+  const bool feature = report.feature.present() && report.feature.pixels > 0;
+  if (feature)
+    html +=
+        "<th data-key=\"feature_relmse\" title=\"relMSE over the feature's pixels\">In-feature "
+        "relMSE</th><th data-key=\"feature_amplitude\" title=\"least-squares amplitude of "
+        "reference \u2212 featureless in render \u2212 featureless\">Feature kept</th>"
+        "<th data-key=\"feature_bias\" title=\"sum (x \u2212 r) / sum r over the "
+        "feature\">In-feature bias</th>";
+  html += "</tr></thead>\n<tbody>\n";
   for (size_t i = 0; i < report.results.size(); ++i) {
     const PlannedRun& run = report.plan.runs[i];
     const MethodResult& r = report.results[i];
@@ -190,6 +199,13 @@ std::string ResultsTable(const CompareReport& report) {
         Td("psnr", std::isfinite(r.errors.psnr) ? fmt::format("{:.2f}", r.errors.psnr) : "\u221e",
            ExactNumber(r.errors.psnr));
     html += Td("ssim", fmt::format("{:.4f}", r.errors.ssim), ExactNumber(r.errors.ssim));
+    if (feature) {
+      const FeatureErrors f = MeasureFeature(r.image, report.reference.image, report.feature);
+      html += Td("feature_relmse", SciNumber(f.rel_mse), ExactNumber(f.rel_mse));
+      html += Td("feature_amplitude", fmt::format("{:.1f}%", 100 * f.amplitude),
+                 ExactNumber(f.amplitude));
+      html += Td("feature_bias", fmt::format("{:+.2f}%", 100 * f.bias), ExactNumber(f.bias));
+    }
     html += "</tr>\n";
   }
   html += "</tbody>\n</table></div>\n";
@@ -268,6 +284,15 @@ std::string CompareReportHtml(const CompareReport& report) {
         RaysPhrase(report.curve.effect));
   if (!report.caption.empty())
     html += fmt::format("<p class=\"caption\">{}</p>\n", HtmlEscape(report.caption));
+  if (report.feature.present())
+    html += fmt::format(
+        "<p class=\"meta\" id=\"feature-note\">Feature: the {} pixels where the reference "
+        "differs from the reference of <code>{}</code> (the scene without its feature) by more "
+        "than {:g}% of its luminance + 0.1. In-feature relMSE and bias are measured over them; "
+        "feature kept is the least-squares amplitude of (reference \u2212 featureless) in "
+        "(render \u2212 featureless): 100% keeps all of it, 0% renders the scene as if the "
+        "feature were not there.</p>\n",
+        report.feature.pixels, HtmlEscape(report.feature.twin), 100 * kFeatureThreshold);
 
   html += "<h2 id=\"renders\">Renders</h2>\n";
   html += FigureGrid(renders, all, width, height);

@@ -66,6 +66,19 @@ std::string CompareSummaryText(const CompareReport& report, const std::filesyste
         std::isfinite(r.errors.psnr) ? fmt::format("{:.2f}", r.errors.psnr) : std::string("inf"),
         r.errors.ssim);
   }
+  if (report.feature.present())
+    text += fmt::format("  in-feature (against {}, {} pixels):{}\n", report.feature.twin,
+                        report.feature.pixels, [&] {
+                          std::string runs;
+                          for (size_t i = 0; i < report.results.size(); ++i) {
+                            const FeatureErrors f =
+                                MeasureFeature(report.results[i].image, ref.image, report.feature);
+                            runs += fmt::format(" ({}) relMSE {} kept {:.1f}%",
+                                                report.plan.runs[i].letter, SciNumber(f.rel_mse),
+                                                100 * f.amplitude);
+                          }
+                          return runs;
+                        }());
   if (!report.curve.points.empty()) {
     const CurvePoint& best = report.curve.points.back();
     text += fmt::format(
@@ -92,9 +105,50 @@ void PlanProgress(const CompareJob& job, const RenderOptions& options, ComparePr
                     ? 0
                     : EstimatedCost(ReferenceSettings(
                           job.plan.reference_base, job.plan.reference_effect, job.reference.rays)));
+  if (FeaturelessTwin(job.scene, job.description)) {
+    const Scene twin(*FeaturelessTwin(job.scene, job.description));
+    const auto twin_cached =
+        ReferenceCachePath(twin, job.plan.reference_effect, job.reference, reference_options);
+    progress.Plan(
+        !twin_cached.empty() && std::filesystem::exists(twin_cached)
+            ? 0
+            : EstimatedCost(ReferenceSettings(job.plan.reference_base, job.plan.reference_effect,
+                                              job.reference.rays)));
+  }
   for (const PlannedRun& run : job.plan.runs) progress.Plan(EstimatedCost(run.run.settings));
   for (const MethodRun& run : CurveRuns(job)) progress.Plan(EstimatedCost(run.settings));
 }
+
+namespace {
+
+// A hard-case scene's feature: its twin's reference (cached like the scene's) and the mask.
+FeatureReference FeatureOf(const CompareJob& job, const RenderOptions& reference_options,
+                           const Image& reference, CompareProgress* progress,
+                           const std::string& prefix) {
+  FeatureReference feature;
+  const auto twin = FeaturelessTwin(job.scene, job.description);
+  if (!twin) return feature;
+  const Scene twin_scene(*twin);
+  const auto cached =
+      ReferenceCachePath(twin_scene, job.plan.reference_effect, job.reference, reference_options);
+  const bool will_load = !cached.empty() && std::filesystem::exists(cached);
+  if (progress)
+    progress->Begin(fmt::format("{}featureless reference, {}{}", prefix, twin->name,
+                                will_load ? " (cached)" : ""));
+  const auto start = std::chrono::steady_clock::now();
+  bool rendered = false;
+  feature.featureless = ReferenceImage(twin_scene, job.plan.reference_effect, job.reference,
+                                       reference_options, &rendered);
+  feature.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  feature.cached = !rendered;
+  feature.twin = twin->name;
+  feature.mask = FeatureMask(reference, feature.featureless);
+  for (uint8_t m : feature.mask) feature.pixels += m;
+  if (progress) progress->End();
+  return feature;
+}
+
+}  // namespace
 
 CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
                             CompareProgress* progress) {
@@ -133,6 +187,7 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reference.cached = !rendered;
   if (progress) progress->End();
+  report.feature = FeatureOf(job, reference_options, reference.image, progress, prefix);
 
   std::vector<MethodRun> runs;
   for (const PlannedRun& run : job.plan.runs) runs.push_back(run.run);
@@ -140,8 +195,8 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
                                   [&](int, int, const std::string& label) {
                                     if (progress) progress->Begin(prefix + label);
                                   });
-  report.curve = MeasureUniformCurve(job, scene, reference.image, report.results, options,
-                                     [&](const std::string& label) {
+  report.curve = MeasureUniformCurve(job, scene, reference.image, report.results, report.feature,
+                                     options, [&](const std::string& label) {
                                        if (progress) progress->Begin(prefix + label);
                                      });
   if (progress) progress->End();

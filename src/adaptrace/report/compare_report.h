@@ -12,6 +12,7 @@
 
 #include <adaptrace/report/compare_plan.h>
 #include <adaptrace/report/compare_progress.h>
+#include <adaptrace/report/feature_error.h>
 #include <adaptrace/report/method_comparison.h>
 #include <adaptrace/report/uniform_curve.h>
 #include <adaptrace/scene/scene_description.h>
@@ -44,6 +45,7 @@ struct CompareReport {
   CompareReference reference;
   std::vector<MethodResult> results;  // one per plan.runs, same order
   UniformCurve curve;                 // methods layout: the uniform curve (uniform_curve.h)
+  FeatureReference feature;           // hard-case scenes: the feature (feature_error.h)
   int threads = 0;
   uint64_t seed = 0;
 };
@@ -69,9 +71,10 @@ std::vector<MethodRun> CurveRuns(const CompareJob& job);
 
 // Renders the job's curve (CurveRuns, `begin(label)` before each) and measures it against
 // `reference`, taking the points that are planned runs from `results`.
+// With a present `feature`, each point also gets its in-feature relMSE.
 UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, const Image& reference,
                                  const std::vector<MethodResult>& results,
-                                 const RenderOptions& options,
+                                 const FeatureReference& feature, const RenderOptions& options,
                                  const std::function<void(const std::string&)>& begin);
 
 // Plans the job's renders (reference: cost 0 when cached) on `progress`.

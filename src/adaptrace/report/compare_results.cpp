@@ -64,6 +64,13 @@ nlohmann::ordered_json CompareRunJson(const CompareReport& report, size_t i) {
   row["equal_error_rays"] = has_cost ? JsonNumber(eq.rays) : Json(nullptr);
   row["equal_error_speedup"] = eq_speedup ? JsonNumber(*eq_speedup) : Json(nullptr);
   row["equal_error_ray_ratio"] = eq_rays ? JsonNumber(*eq_rays) : Json(nullptr);
+  // Hard-case scenes: the error inside the feature and how much of it the run kept.
+  const bool feature = report.feature.present() && report.feature.pixels > 0;
+  const FeatureErrors f =
+      feature ? MeasureFeature(r.image, report.reference.image, report.feature) : FeatureErrors{};
+  row["feature_relmse"] = feature ? JsonNumber(f.rel_mse) : Json(nullptr);
+  row["feature_amplitude"] = feature ? JsonNumber(f.amplitude) : Json(nullptr);
+  row["feature_bias"] = feature ? JsonNumber(f.bias) : Json(nullptr);
   return row;
 }
 
@@ -106,6 +113,14 @@ nlohmann::ordered_json CompareResultsJson(const CompareReport& report) {
   Json runs = Json::array();
   for (size_t i = 0; i < report.results.size(); ++i) runs.push_back(CompareRunJson(report, i));
   json["runs"] = runs;
+  if (report.feature.present())
+    json["feature"] = {{"featureless", report.feature.twin},
+                       {"pixels", report.feature.pixels},
+                       {"threshold", kFeatureThreshold},
+                       {"time_s", report.feature.seconds},
+                       {"cached", report.feature.cached}};
+  else
+    json["feature"] = nullptr;
   if (report.curve.points.empty()) {
     json["uniform_curve"] = nullptr;
   } else {
@@ -115,7 +130,9 @@ nlohmann::ordered_json CompareResultsJson(const CompareReport& report) {
       points.push_back({{"rays_per_point", p.rays_per_point},
                         {"rays", p.rays},
                         {"time_s", p.seconds},
-                        {"relmse", JsonNumber(p.rel_mse)}});
+                        {"relmse", JsonNumber(p.rel_mse)},
+                        {"feature_relmse",
+                         p.feature_rel_mse >= 0 ? JsonNumber(p.feature_rel_mse) : Json(nullptr)}});
     json["uniform_curve"] = {{"effect", std::string(EffectName(curve.effect))},
                              {"method", std::string(MethodName(curve.effect, curve.method))},
                              {"settings", SettingsSummary(curve.base)},

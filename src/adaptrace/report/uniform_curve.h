@@ -23,6 +23,7 @@ struct CurvePoint {
   double rays = 0;         // all rays shot
   double seconds = 0;      // wall time
   double rel_mse = 0;
+  double feature_rel_mse = -1;  // in-feature relMSE (feature_error.h); < 0: no feature
 };
 
 struct UniformCurve {
