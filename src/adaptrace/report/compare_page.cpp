@@ -273,7 +273,7 @@ std::string CompareReportHtml(const CompareReport& report) {
   if (!report.curve.points.empty())
     html += fmt::format(
         "<p class=\"meta\" id=\"equal-error-note\">Equal-error speedup: the time {} {} "
-        "needs for the run's relMSE, read off its curve ({} renders, 1 to {} {}, dashed in the "
+        "needs for the run's relMSE, read off its curve ({} points, 1 to {} {}, dashed in the "
         "plots; log-log interpolation between its points) divided by the run's time; "
         "equal-error rays likewise in rays. \u201c~\u201d: the run's error is outside the "
         "curve, extrapolated along its end segment; \u201cbeyond the curve\u201d: no "
