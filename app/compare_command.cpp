@@ -144,7 +144,8 @@ Command AddCompareCommand(CLI::App& app) {
   compare
       ->add_option("--methods", args->methods,
                    "Methods to compare, comma separated (default: all but stratified and "
-                   "jittered); a combination: one method per effect")
+                   "jittered, auto included where the effect has it); a combination: one method "
+                   "per effect")
       ->delimiter(',');
   compare
       ->add_option("--eps", args->eps,

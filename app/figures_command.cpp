@@ -261,6 +261,22 @@ void RunFigures(const FiguresArguments& args) {
 
 }  // namespace
 
+namespace {
+
+// Which effects have auto comes from their method tables, so the note follows them.
+std::string AutoNote() {
+  std::vector<std::string_view> with_auto;
+  for (Effect e : kAllEffects)
+    if (HasAutoMethod(e)) with_auto.push_back(EffectName(e));
+  return fmt::format(
+      "Every figure of one effect that has an auto method ({}) runs auto beside the paper's\n"
+      "methods, at --target-error's values; every figure of one effect gets the uniform\n"
+      "curve and equal-error speedups (docs/compare.md).\n",
+      fmt::join(with_auto, ", "));
+}
+
+}  // namespace
+
 Command AddFiguresCommand(CLI::App& app) {
   auto args = std::make_shared<FiguresArguments>();
   CLI::App* figures = app.add_subcommand(
@@ -274,7 +290,7 @@ Command AddFiguresCommand(CLI::App& app) {
   }
   figures->footer(
       "Figures (each: DIR/<fig>/index.html, as `adaptrace compare builtin:<fig>` writes it):\n" +
-      list +
+      list + AutoNote() +
       "Examples:\n"
       "  adaptrace figures --out figures          then open figures/index.html\n"
       "  adaptrace figures --out quick --only fig3,fig5 --width 160 --height 120\n"
