@@ -2,6 +2,7 @@
 // equal-error speedups in the JSON, CSV and page, and the sampling flags they share with
 // `render`: planned right, written right, bad values refused with nothing written.
 
+#include <adaptrace/report/captions.h>
 #include <adaptrace/report/compare_plan.h>
 #include <adaptrace/util/errors.h>
 #include <gtest/gtest.h>
@@ -49,6 +50,9 @@ TEST(CompareAutoPlan, TargetErrorsSweepAutoAsEpsSweepsTheAdaptiveMethods) {
   EXPECT_EQ(plan.runs[4].file_stem, "e-auto-target-0.0001");
   // The paper's runs keep the scene's target error.
   EXPECT_EQ(plan.runs[1].run.settings.target_error, scene.target_error);
+  // A combination's captions say it as the paper's words do.
+  EXPECT_EQ(EffectMethodPhrase(Effect::kAa, Method::kAuto), "auto antialiasing");
+  EXPECT_EQ(MethodCaption(Effect::kMotion, Method::kAuto, 64), "Auto");
 }
 
 TEST(CompareAutoPlan, DefaultRunsHaveAutoWhereTheEffectHasIt) {

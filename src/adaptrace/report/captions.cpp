@@ -118,7 +118,7 @@ std::string EffectMethodPhrase(Effect e, Method m) {
       break;
   }
   if (m == Method::kAdaptive || m == Method::kUniform || m == Method::kStratified ||
-      m == Method::kJittered)
+      m == Method::kJittered || m == Method::kAuto)
     return fmt::format("{} {}", MethodName(e, m), noun);
   return fmt::format("{} {}", noun, Upper(MethodName(e, m)));
 }
