@@ -76,8 +76,9 @@ const BadInput kBadScenes[] = {
      R"({"objects": [{"type": @"sphre"}]})",
      {"unknown object type \"sphre\" (did you mean \"sphere\"?)"}},
     {"UnknownLightType",
-     R"({"lights": [{"type": @"spot"}]})",
-     {"unknown light type \"spot\" (expected one of \"point\", \"quad\")"}},
+     R"({"lights": [{"type": @"sun"}]})",
+     {"unknown light type \"sun\" (expected one of \"point\", \"quad\", \"triangle\", "
+      "\"mesh\", \"spot\", \"directional\")"}},
     {"PointLightWithoutPosition",
      R"({"lights": [@{"type": "point", "intensity": 1}]})",
      {"point light is missing required key \"position\""}},

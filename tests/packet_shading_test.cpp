@@ -38,6 +38,39 @@ SceneDescription MixedScene() {
   return scene;
 }
 
+// MixedScene with a spot and a directional light (one shadow ray each, like point lights).
+SceneDescription PunctualScene() {
+  SceneDescription scene = MixedScene();
+  scene.spot_lights.push_back(
+      {{-1.0f, 3.5f, 1.5f}, Normalize(Vec3{0.3f, -1, -0.4f}), Rgb(20.0f), 15, 40});
+  scene.directional_lights.push_back({Normalize(Vec3{-0.5f, -1, -0.3f}), Rgb(0.8f, 0.7f, 0.6f)});
+  return scene;
+}
+
+// PunctualScene with triangle lights (a tilted one that many points see cut by their
+// horizon) and a constant environment; ManyTriangles with more than DirectLighting
+// picks among (a strip of 12 over the floor).
+SceneDescription TriangleScene() {
+  SceneDescription scene = PunctualScene();
+  scene.triangle_lights.push_back(
+      {{Vec3{-2.0f, 3.8f, -1.0f}, Vec3{-1.0f, 3.8f, 0.5f}, Vec3{-2.5f, 3.8f, 0.8f}}, Rgb(9.0f)});
+  scene.triangle_lights.push_back(
+      {{Vec3{2.8f, 0.3f, 0.5f}, Vec3{2.8f, 2.0f, 1.5f}, Vec3{2.8f, 0.5f, 2.5f}}, Rgb(5.0f)});
+  EnvironmentLight sky;
+  sky.colour = Rgb(0.1f, 0.12f, 0.2f);
+  scene.environment = sky;
+  return scene;
+}
+SceneDescription ManyTriangles() {
+  SceneDescription scene = MakeBuiltinScene("default");
+  for (int i = 0; i < 12; ++i) {
+    const float x = -2.5f + 0.4f * static_cast<float>(i);
+    scene.triangle_lights.push_back(
+        {{Vec3{x, 3.5f, -0.5f}, Vec3{x + 0.3f, 3.5f, -0.5f}, Vec3{x, 3.5f, 0.5f}}, Rgb(6.0f)});
+  }
+  return scene;
+}
+
 struct PacketCase {
   std::string name;
   SceneDescription (*scene)();
@@ -116,6 +149,15 @@ INSTANTIATE_TEST_SUITE_P(
         PacketCase{"MixedUniform4", MixedScene, Method::kUniform, 4},
         PacketCase{"MixedUniform3", MixedScene, Method::kUniform, 3},
         PacketCase{"MixedTpm", MixedScene, Method::kTpm},
+        PacketCase{"PunctualHard", PunctualScene, Method::kBaseline},
+        PacketCase{"PunctualUniform4", PunctualScene, Method::kUniform, 4},
+        PacketCase{"TriangleHard", TriangleScene, Method::kBaseline},
+        PacketCase{"TriangleUniform3", TriangleScene, Method::kUniform, 3},
+        PacketCase{"TriangleTpm", TriangleScene, Method::kTpm},
+        PacketCase{"TriangleSqm", TriangleScene, Method::kSqm},
+        PacketCase{"ManyTrianglesHard", ManyTriangles, Method::kBaseline},
+        PacketCase{"ManyTrianglesUniform4", ManyTriangles, Method::kUniform, 4},
+        PacketCase{"BuiltinLights", [] { return MakeBuiltinScene("lights"); }, Method::kBaseline},
         PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kBaseline}),
     [](const auto& info) { return info.param.name; });
 

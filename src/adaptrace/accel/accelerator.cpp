@@ -14,7 +14,7 @@ namespace adaptrace {
 namespace {
 
 // What an Embree geometry stands for, so a hit can be turned into a SurfaceHit.
-enum class GeometryKind { kSpheres, kQuads, kMesh };
+enum class GeometryKind { kSpheres, kQuads, kMesh, kTriangleLights };
 
 struct GeometryRecord {
   GeometryKind kind = GeometryKind::kSpheres;
@@ -26,6 +26,7 @@ struct GeometryRecord {
   std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
   std::vector<int> quad_light;     // kQuads: primID -> light index or -1
   int mesh_index = -1;             // kMesh
+  int first_light = 0;             // kTriangleLights: light index of primID 0
 };
 
 void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
@@ -212,6 +213,29 @@ struct Accelerator::Impl {
     Attach(geometry, std::move(record));
   }
 
+  // Triangle lights: static, visible emitters like the quad lights; their hits' light index
+  // follows the quad lights' (SurfaceHit::light).
+  void AddTriangleLights() {
+    const auto& lights = scene.triangle_lights;
+    if (lights.empty()) return;
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          3 * lights.size()));
+    auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), lights.size()));
+    for (size_t k = 0; k < lights.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        const Vec3& p = lights[k].vertices[c];
+        v[9 * k + 3 * c + 0] = p.x, v[9 * k + 3 * c + 1] = p.y, v[9 * k + 3 * c + 2] = p.z;
+        index[3 * k + c] = static_cast<unsigned>(3 * k + c);
+      }
+    GeometryRecord record;
+    record.kind = GeometryKind::kTriangleLights;
+    record.first_light = static_cast<int>(scene.quad_lights.size());
+    Attach(geometry, std::move(record));
+  }
+
   // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs. Always
   // inlined: in IntersectPacket's loop the hit then goes from registers into the lane arrays,
   // and the lanes' decoding overlaps (called, it made glossy renders 7-9% slower).
@@ -259,6 +283,17 @@ struct Accelerator::Impl {
         material = mesh.material;
         break;
       }
+      case GeometryKind::kTriangleLights: {
+        const auto& tri = scene.triangle_lights[prim_id].vertices;
+        const Vec3 e1 = tri[1] - tri[0], e2 = tri[2] - tri[0];
+        geometric_normal = Normalize(Cross(e1, e2));
+        shading_normal = geometric_normal;
+        point = OntoPlane(point, tri[0], geometric_normal);
+        scale = MaxComponent(Max(AbsVec(e1), AbsVec(e2)));
+        material = -1;
+        light = record.first_light + static_cast<int>(prim_id);
+        break;
+      }
     }
     // Moving surfaces keep origin + t * direction and its errors.
     if (record.moving)
@@ -303,6 +338,7 @@ Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique
     m.AddQuads(moving);
   }
   for (size_t i = 0; i < scene.meshes.size(); ++i) m.AddMesh(static_cast<int>(i));
+  m.AddTriangleLights();
   rtcCommitScene(m.rtc_scene);
   m.CheckError("building the BVH");
 }

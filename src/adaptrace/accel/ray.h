@@ -48,7 +48,7 @@ struct SurfaceHit {
   Vec3 geometric_normal;  // unit, as the surface is oriented (not flipped towards the ray)
   Vec3 shading_normal;    // unit, interpolated for meshes with normals, else = geometric
   int material = 0;
-  int light = -1;  // index of the quad light this surface is, or -1
+  int light = -1;  // the area light this surface is (quad lights, then triangle lights), or -1
   // Size of the numbers `point` and a ray leaving it are computed from (the point's
   // coordinates, the sphere's radius, the triangle's extent): float rounding errors are
   // relative to it, so OffsetRayOrigin pushes leaving rays off by a small multiple of it.

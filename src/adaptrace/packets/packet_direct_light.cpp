@@ -27,12 +27,21 @@ void DirectLighting::EstimatePacket(const ShadingPacket& sp, const bool* active,
   const bool point_lights = !scene_.description().point_lights.empty();
   for (int i = 0; i < count; ++i)
     if (active[i]) direct[i] = point_lights ? PointLights(sp[i], *counts[i]) : Rgb(0.0f);
+  if (spot_or_directional_)
+    for (int i = 0; i < count; ++i)
+      if (active[i]) direct[i] += SpotAndDirectionalLights(sp[i], *counts[i]);
   for (int light = 0; light < static_cast<int>(light_corners_.size()); ++light) {
     if (few_uniform)
       UniformShadowPacket(light, sp, active, count, paths, counts, direct);
     else
       HardShadowPacket(light, sp, active, count, paths, counts, direct);
   }
+  if (!triangle_lights_.empty())  // point by point, after the quad lights as in Estimate
+    for (int i = 0; i < count; ++i)
+      if (active[i]) direct[i] += TriangleLights(sp[i], paths[i], *counts[i]);
+  if (environment_)
+    for (int i = 0; i < count; ++i)
+      if (active[i]) direct[i] += EnvironmentLighting(sp[i], paths[i], *counts[i]);
 }
 
 void DirectLighting::UniformShadowPacket(int index, const ShadingPacket& sp, const bool* active,

@@ -63,7 +63,7 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
     surface[i] = false, sp.material[i] = nullptr;
     if (i >= count) continue;
     if (!hits.found[i]) {
-      colours[i] = scene_.description().background;
+      colours[i] = Background(rays[i]);
       continue;
     }
     if (hits.light[i] >= 0) {
@@ -248,6 +248,9 @@ void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& 
       ShadePacket(rays, hits, m, paths, shared, seen, {state.depth + 1, true});
       for (int j = 0; j < m; ++j)
         if (hits.found[j] && hits.light[j] >= 0) seen[j] *= lights->LobeWeight(rays[j].direction);
+      if (lights->has_environment())  // escaped rays see the environment
+        for (int j = 0; j < m; ++j)
+          if (!hits.found[j]) seen[j] *= lights->EnvironmentLobeWeight(rays[j].direction);
     }
     for (int j = 0; j < m; ++j) colours[order[p + j]] = seen[j];
   }

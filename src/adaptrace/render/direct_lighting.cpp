@@ -14,6 +14,11 @@ DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows
                                LightSampling light_sampling)
     : scene_(scene), shadows_(shadows), light_sampling_(light_sampling) {
   for (const QuadLight& light : scene.description().quad_lights) light_corners_.emplace_back(light);
+  for (const SpotLight& light : scene.description().spot_lights) spot_cones_.emplace_back(light);
+  spot_or_directional_ =
+      !scene.description().spot_lights.empty() || !scene.description().directional_lights.empty();
+  SetUpTriangleLights();
+  if (scene.description().environment) environment_.emplace(*scene.description().environment);
 }
 
 namespace {
@@ -53,11 +58,14 @@ void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float ti
 Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
                              PixelCounts& counts) const {
   Rgb radiance = PointLights(sp, counts);
+  if (spot_or_directional_) radiance += SpotAndDirectionalLights(sp, counts);
   const auto& lights = scene_.description().quad_lights;
   for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
     if (!QuadLightReaches(light_corners_[i], sp.point, sp.normal)) continue;
     radiance += EstimateQuadLight(i, sp, path, counts);
   }
+  if (!triangle_lights_.empty()) radiance += TriangleLights(sp, path, counts);
+  if (environment_) radiance += EnvironmentLighting(sp, path, counts);
   return radiance;
 }
 

@@ -30,12 +30,14 @@
 //            differs from the mean by > eps, to sqm_depth levels
 
 #include <adaptrace/accel/accelerator.h>
+#include <adaptrace/render/environment_light.h>
 #include <adaptrace/render/lights.h>
 #include <adaptrace/render/quad_light_sampling.h>
 #include <adaptrace/render/ray_counts.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/scene/render_settings.h>
 
+#include <optional>
 #include <vector>
 
 namespace adaptrace {
@@ -97,6 +99,20 @@ class DirectLighting {
   // Radiance from the sums: the formulas above.
   Rgb QuadLightRadiance(int light, const ShadingPoint& sp, const LightSampleSums& sums) const;
 
+  // Triangle lights (triangle_light_direct.cpp): per light, as SceneDescription::
+  // triangle_lights, worked out once.
+  const std::vector<TriangleLightGeometry>& triangle_lights() const { return triangle_lights_; }
+  // Triangle light `light` at sp by the configured method, counted once for the shadows
+  // effect, as EstimateQuadLight; its samples come from stream kShadow + (quad lights) + light.
+  Rgb EstimateTriangleLight(int light, const ShadingPoint& sp, const RandomStream& path,
+                            PixelCounts& counts) const;
+  // With more than this many triangle lights a point estimates one, picked in proportion to
+  // its power (radiance luminance x area), divided by its probability; up to it, every one.
+  static constexpr int kLoopedTriangleLights = 8;
+  bool PicksTriangleLights() const { return !triangle_cdf_.empty(); }
+  // The environment light, or null (environment_light_direct.cpp).
+  const EnvironmentSampler* environment() const { return environment_ ? &*environment_ : nullptr; }
+
  private:
   // What a method found at a point for one light, before it becomes radiance.
   struct LightEstimate {
@@ -107,6 +123,15 @@ class DirectLighting {
   };
 
   Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
+  // Spot and directional lights, one shadow ray each, like point lights; added after them
+  // where the scene has any (punctual_lights.cpp).
+  Rgb SpotAndDirectionalLights(const ShadingPoint& sp, PixelCounts& counts) const;
+  // All triangle lights (or the one picked) at sp; added after the quad lights.
+  Rgb TriangleLights(const ShadingPoint& sp, const RandomStream& path, PixelCounts& counts) const;
+  void SetUpTriangleLights();
+  // The environment's samples at sp (every method: see environment_light_direct.cpp).
+  Rgb EnvironmentLighting(const ShadingPoint& sp, const RandomStream& path,
+                          PixelCounts& counts) const;
   // One quad light by the configured method, counted once for the shadows effect. Its
   // samples come from the path's stream kShadow + light.
   Rgb EstimateQuadLight(int light, const ShadingPoint& sp, const RandomStream& path,
@@ -145,6 +170,11 @@ class DirectLighting {
   EffectSettings shadows_;
   LightSampling light_sampling_;
   std::vector<QuadLightCorners> light_corners_;  // per quad light, computed once
+  std::vector<SpotCone> spot_cones_;             // per spot light, computed once
+  bool spot_or_directional_ = false;             // the scene has a spot or directional light
+  std::vector<TriangleLightGeometry> triangle_lights_;
+  std::vector<double> triangle_cdf_;  // power below light i + 1, over the total; picking only
+  std::optional<EnvironmentSampler> environment_;
 };
 
 // Shadow rays stop just short of the point they aim at, so they do not hit the light itself.

@@ -25,10 +25,22 @@ std::optional<Vec3> FrontHit(const QuadLight& light, const Vec3& p, const Vec3& 
 }
 }  // namespace
 
+std::optional<Vec3> GlossyLights::Light::FrontHit(const Vec3& p, const Vec3& d) const {
+  return quad ? adaptrace::FrontHit(*quad, p, d) : TriangleLightFrontHit(*triangle, p, d);
+}
+
 GlossyLights::GlossyLights(const std::vector<QuadLight>& lights,
                            const std::vector<QuadLightCorners>& corners, const ShadingPoint& sp,
                            const Vec3& face_normal, const Vec3& mirror, float exponent,
                            LightSampling sampling)
+    : GlossyLights(lights, corners, {}, sp, face_normal, mirror, exponent, sampling) {}
+
+GlossyLights::GlossyLights(const std::vector<QuadLight>& lights,
+                           const std::vector<QuadLightCorners>& corners,
+                           const std::vector<TriangleLightGeometry>& triangles,
+                           const ShadingPoint& sp, const Vec3& face_normal, const Vec3& mirror,
+                           float exponent, LightSampling sampling,
+                           const EnvironmentSampler* environment)
     : point_(sp.point),
       normal_(sp.normal),
       face_normal_(face_normal),
@@ -40,10 +52,40 @@ GlossyLights::GlossyLights(const std::vector<QuadLight>& lights,
     QuadLightSamples samples(lights[i], corners[i].unit_normal, sp.point, sp.normal, sampling);
     const float power = Luminance(lights[i].radiance) * static_cast<float>(samples.solid_angle());
     if (!(power > 0)) continue;
-    lights_.push_back({&lights[i], samples, power});
+    Light& light = lights_.emplace_back();
+    light.quad = &lights[i];
+    light.quad_samples.emplace(samples);
+    light.probability = power;
+    total_power_ += power;
+  }
+  for (const TriangleLightGeometry& triangle : triangles) {
+    if (!TriangleLightReaches(triangle, sp.point, sp.normal)) continue;
+    TriangleLightSamples samples(triangle, sp.point, sp.normal, sampling);
+    const float power = Luminance(triangle.radiance) * static_cast<float>(samples.solid_angle());
+    if (!(power > 0)) continue;
+    Light& light = lights_.emplace_back();
+    light.triangle = &triangle;
+    light.triangle_samples.emplace(samples);
+    light.probability = power;
     total_power_ += power;
   }
   for (Light& l : lights_) l.probability /= total_power_;
+  if (environment && !environment->empty()) {
+    const float power = environment->MeanLuminance() * (2 * kPi);
+    if (power > 0) {
+      environment_ = environment;
+      environment_probability_ = power / (power + total_power_);
+      for (Light& l : lights_) l.probability *= 1 - environment_probability_;
+    }
+  }
+}
+
+float GlossyLights::EnvironmentLobeWeight(const Vec3& d) const {
+  if (!has_environment()) return 1;
+  const float lobe = LobePdf(d);
+  const float light =
+      Dot(d, normal_) > 0 ? environment_probability_ * environment_->Pdf(d, normal_) : 0.0f;
+  return light > 0 ? lobe * lobe / (lobe * lobe + light * light) : 1.0f;
 }
 
 float GlossyLights::LobePdf(const Vec3& d) const {
@@ -61,8 +103,8 @@ float GlossyLights::LightPdf(const Vec3& d) const {
   if (!(Dot(d, normal_) > 0)) return 0;  // the lights are sampled above the horizon only
   float pdf = 0;
   for (const Light& l : lights_)
-    if (const std::optional<Vec3> q = FrontHit(*l.light, point_, d))
-      pdf += l.probability * l.samples.SolidAnglePdf(*q, d);
+    if (const std::optional<Vec3> q = l.FrontHit(point_, d))
+      pdf += l.probability * l.SolidAnglePdf(*q, d);
   return pdf;
 }
 
@@ -72,6 +114,24 @@ float GlossyLights::LobeWeight(const Vec3& d) const {
 }
 
 GlossyLights::Sample GlossyLights::Draw(Vec2 u) const {
+  if (has_environment()) {
+    if (u.x < environment_probability_ || lights_.empty()) {  // an environment sample
+      const float within = std::clamp(u.x / environment_probability_, 0.0f, 0x1.fffffep-1f);
+      const EnvironmentSampler::Sample s = environment_->Draw({within, u.y}, normal_);
+      Sample sample;
+      sample.infinite = true;
+      sample.direction = s.direction;
+      sample.target = {point_ + s.direction, 1.0f, 0.0f};
+      if (!(s.pdf > 0) || !(Dot(s.direction, normal_) > 0)) return sample;
+      const float lobe = LobePdf(s.direction);
+      const float light = environment_probability_ * s.pdf;
+      if (!(lobe > 0)) return sample;
+      sample.value =
+          environment_->Radiance(s.direction) * (lobe * light / (lobe * lobe + light * light));
+      return sample;
+    }
+    u.x -= environment_probability_;  // the area lights' probabilities sum to 1 - q
+  }
   // u.x picks a light by its probability, then is stretched back to [0, 1) within it.
   size_t i = 0;
   float below = 0;
@@ -80,17 +140,17 @@ GlossyLights::Sample GlossyLights::Draw(Vec2 u) const {
   const Light& l = lights_[i];
   const float within = std::clamp((u.x - below) / l.probability, 0.0f, 0x1.fffffep-1f);
   Sample sample;
-  sample.target = l.samples.At({within, u.y});
+  sample.target = l.At({within, u.y});
   const Vec3 d = (sample.target.point - point_) * sample.target.inverse_distance;
   const float lobe = LobePdf(d);
   if (!(lobe > 0)) return sample;
-  float light = l.probability * l.samples.SolidAnglePdf(sample.target.point, d);
+  float light = l.probability * l.SolidAnglePdf(sample.target.point, d);
   for (const Light& other : lights_)  // lights behind or in front of it along d
     if (&other != &l)
-      if (const std::optional<Vec3> q = FrontHit(*other.light, point_, d))
-        light += other.probability * other.samples.SolidAnglePdf(*q, d);
+      if (const std::optional<Vec3> q = other.FrontHit(point_, d))
+        light += other.probability * other.SolidAnglePdf(*q, d);
   if (!(light > 0)) return sample;
-  sample.value = l.light->radiance * (lobe * light / (lobe * lobe + light * light));
+  sample.value = l.radiance() * (lobe * light / (lobe * lobe + light * light));
   return sample;
 }
 

@@ -30,7 +30,8 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
       settings_(settings),
       direct_(scene, settings.shadows, settings.light_sampling),
       draws_from_paths_(settings.shadows.method != Method::kBaseline ||
-                        settings.glossy.method != Method::kBaseline),
+                        settings.glossy.method != Method::kBaseline ||
+                        direct_.PicksTriangleLights() || direct_.environment()),
       max_depth_(scene.description().max_depth) {
   for (const Material& m : scene.description().materials) {
     const bool transmits = MaxComponent(m.transmissive) > 0;
@@ -63,13 +64,18 @@ Rgb Integrator::Finite(const Rgb& radiance, PixelCounts& counts) {
 
 Rgb Integrator::SeenLight(const Ray& ray, const SurfaceHit& hit) const {
   const float facing = Dot(hit.geometric_normal, Normalize(-ray.direction));
-  return facing > 0 ? scene_.description().quad_lights[hit.light].radiance : Rgb(0.0f);
+  if (!(facing > 0)) return Rgb(0.0f);
+  const SceneDescription& scene = scene_.description();
+  const size_t quads = scene.quad_lights.size();
+  const size_t light = static_cast<size_t>(hit.light);
+  return light < quads ? scene.quad_lights[light].radiance
+                       : scene.triangle_lights[light - quads].radiance;
 }
 
 bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance,
                               ShadingPoint* sp, Vec3* face_normal) const {
   if (!hit) {
-    *radiance = scene_.description().background;
+    *radiance = Background(ray);
     return false;
   }
   if (hit->light >= 0) {  // looking at an area light
@@ -162,9 +168,14 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   // With MIS the lights are sampled too (glossy_light_sampling.h); it needs a sample of each
   // kind, so at least two.
   std::optional<GlossyLights> lights;
-  if (settings_.glossy_mis && glossy.rays >= 2 && !direct_.light_corners().empty()) {
-    lights.emplace(scene_.description().quad_lights, direct_.light_corners(), sp, face_normal,
-                   lobe.mirror, lobe.exponent, direct_.light_sampling());
+  // Triangle lights too, unless there are so many that direct light picks among them.
+  static const std::vector<TriangleLightGeometry> kNoTriangles;
+  const auto& triangles = direct_.PicksTriangleLights() ? kNoTriangles : direct_.triangle_lights();
+  if (settings_.glossy_mis && glossy.rays >= 2 &&
+      !(direct_.light_corners().empty() && triangles.empty() && !direct_.environment())) {
+    lights.emplace(scene_.description().quad_lights, direct_.light_corners(), triangles, sp,
+                   face_normal, lobe.mirror, lobe.exponent, direct_.light_sampling(),
+                   direct_.environment());
     if (lights->empty()) lights.reset();
   }
   // Glossy ray j goes along lobe sample j and continues on path stream kGlossyPath + j.
@@ -188,6 +199,11 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
         if (i < n) s = lights->Draw(light_stream.Uniform2D(static_cast<uint64_t>(j0 + i)));
         const Vec3& t = s.target.point;
         ShadowRayTo(rays, i, sp.origin, ray.time, t.x, t.y, t.z, s.target.inverse_distance);
+        if (s.infinite) {  // the environment's: along its direction, to infinity
+          rays.direction_x[i] = s.direction.x, rays.direction_y[i] = s.direction.y;
+          rays.direction_z[i] = s.direction.z;
+          rays.tmax[i] = std::numeric_limits<float>::infinity();
+        }
         value[i] = s.value;
         active[i] = i < n && MaxComponent(s.value) > 0;
       }

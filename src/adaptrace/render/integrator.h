@@ -84,6 +84,12 @@ class Integrator {
                     Vec3* face_normal) const;
   // The radiance of the area light `hit` is: from its front only.
   Rgb SeenLight(const Ray& ray, const SurfaceHit& hit) const;
+  // What a ray that escapes sees: the environment light, else the background colour.
+  Rgb Background(const Ray& ray) const {
+    const EnvironmentSampler* environment = direct_.environment();
+    return environment ? environment->Radiance(Normalize(ray.direction))
+                       : scene_.description().background;
+  }
   // Adds reflection or refraction leaving the surface, once direct light is done.
   void AddIndirect(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& sp,
                    const Vec3& face_normal, const PathState& state, const RandomStream& random,

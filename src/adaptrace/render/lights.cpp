@@ -7,12 +7,13 @@ namespace adaptrace {
 namespace {
 
 // Sutherland-Hodgman clip of a polygon (points relative to the shading point) to the
-// half-space n . x >= 0. A quad clipped by one plane has at most 5 vertices.
-int ClipToHemisphere(const std::array<Vec3, 4>& in, const Vec3& n, std::array<Vec3, 5>& out) {
+// half-space n . x >= 0. A polygon of N vertices clipped by one plane has at most N + 1.
+template <size_t N>
+int ClipToHemisphere(const std::array<Vec3, N>& in, const Vec3& n, std::array<Vec3, N + 1>& out) {
   int count = 0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < static_cast<int>(N); ++i) {
     const Vec3& a = in[i];
-    const Vec3& b = in[(i + 1) % 4];
+    const Vec3& b = in[(i + 1) % N];
     const float da = Dot(a, n), db = Dot(b, n);
     if (da >= 0) out[count++] = a;
     if ((da >= 0) != (db >= 0)) out[count++] = a + (b - a) * (da / (da - db));
@@ -109,8 +110,61 @@ Rgb QuadLightIrradiance(const QuadLightCorners& light, const Vec3& p, const Vec3
   return light.radiance * (0.5f * std::abs(sum));
 }
 
+SpotCone::SpotCone(const SpotLight& light) {
+  constexpr float kRadians = kPi / 180;
+  const float cos_inner = std::cos(light.inner_cone_degrees * kRadians);
+  cos_outer = std::cos(light.outer_cone_degrees * kRadians);
+  scale = 1.0f / std::max(0.001f, cos_inner - cos_outer);
+  offset = -cos_outer * scale;
+}
+
 Rgb QuadLightIrradiance(const QuadLight& light, const Vec3& p, const Vec3& n) {
   return QuadLightIrradiance(QuadLightCorners(light), p, n);
+}
+
+}  // namespace adaptrace
+
+namespace adaptrace {
+
+TriangleLightGeometry::TriangleLightGeometry(const TriangleLight& light)
+    : vertices(light.vertices),
+      normal(light.Cross()),
+      unit_normal(light.Normal()),
+      centroid(light.Centroid()),
+      area(light.Area()),
+      radiance(light.radiance) {}
+
+bool TriangleLightReaches(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n) {
+  if (!(Dot(p - light.vertices[0], light.normal) > 0)) return false;
+  for (const Vec3& v : light.vertices)
+    if (Dot(v - p, n) > 0) return true;
+  return false;
+}
+
+int TriangleLightAboveHorizon(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n,
+                              std::array<Vec3, 4>& polygon) {
+  const std::array<Vec3, 3> corners = {light.vertices[0] - p, light.vertices[1] - p,
+                                       light.vertices[2] - p};
+  return ClipToHemisphere(corners, n, polygon);
+}
+
+Vec3 TriangleLightCentreAboveHorizon(const TriangleLightGeometry& light, const Vec3& p,
+                                     const Vec3& n) {
+  std::array<Vec3, 4> clipped;
+  const int count = TriangleLightAboveHorizon(light, p, n, clipped);
+  if (count == 0) return light.centroid;
+  Vec3 sum(0.0f);
+  for (int i = 0; i < count; ++i) sum += clipped[i];
+  return p + sum / static_cast<float>(count);
+}
+
+Rgb TriangleLightIrradiance(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n) {
+  if (!(Dot(p - light.vertices[0], light.normal) > 0)) return Rgb(0.0f);  // its back
+  std::array<Vec3, 4> clipped;
+  const int count = TriangleLightAboveHorizon(light, p, n, clipped);
+  if (count < 3) return Rgb(0.0f);
+  // Lambert, as for quads; the winding seen from the lit side makes the sum negative.
+  return light.radiance * (0.5f * std::abs(PolygonFormFactorSum(clipped, count, n)));
 }
 
 }  // namespace adaptrace

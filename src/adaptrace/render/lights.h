@@ -5,6 +5,7 @@
 #include <adaptrace/scene/scene_description.h>
 #include <adaptrace/util/lane_math.h>
 
+#include <algorithm>
 #include <array>
 
 namespace adaptrace {
@@ -65,6 +66,48 @@ int QuadLightAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n,
 // The centre (vertex average) of the part of the light above p's horizon: where a single
 // shadow ray should aim when the light's own centre is below it.
 Vec3 QuadLightCentreAboveHorizon(const QuadLight& light, const Vec3& p, const Vec3& n);
+
+// A triangle light as shading uses it, worked out once per light.
+struct TriangleLightGeometry {
+  explicit TriangleLightGeometry(const TriangleLight& light);
+  std::array<Vec3, 3> vertices;
+  Vec3 normal;       // (v1 - v0) x (v2 - v0): twice the area, towards the lit side
+  Vec3 unit_normal;  // the same, normalised
+  Vec3 centroid;
+  float area;
+  Rgb radiance;
+};
+
+// Irradiance at p (normal n) from an unoccluded triangle light, exactly: Lambert's polygon
+// formula over the part above p's horizon, as QuadLightIrradiance. Zero from its back.
+Rgb TriangleLightIrradiance(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n);
+// Whether any of it can shine on p (p in front, some vertex above p's horizon): false exactly
+// where TriangleLightIrradiance is zero.
+bool TriangleLightReaches(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n);
+// The part above p's horizon, relative to p, up to 4 vertices in the light's winding order;
+// returns the count.
+int TriangleLightAboveHorizon(const TriangleLightGeometry& light, const Vec3& p, const Vec3& n,
+                              std::array<Vec3, 4>& polygon);
+// The vertex average of that part: where the hard method aims when the centroid is below the
+// horizon.
+Vec3 TriangleLightCentreAboveHorizon(const TriangleLightGeometry& light, const Vec3& p,
+                                     const Vec3& n);
+
+// A spot light's cone as shading uses it, worked out once per light: KHR_lights_punctual's
+// falloff, t = clamp((cos_angle - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1),
+// squared; cos_angle is the cosine between the axis and the direction to the lit point.
+struct SpotCone {
+  explicit SpotCone(const SpotLight& light);
+  float Falloff(float cos_angle) const {
+    const float t = std::clamp(cos_angle * scale + offset, 0.0f, 1.0f);
+    return t * t;
+  }
+  float cos_outer;  // no light at or beyond this cosine
+  float scale, offset;
+};
+inline float SpotFalloff(const SpotLight& light, float cos_angle) {
+  return SpotCone(light).Falloff(cos_angle);
+}
 
 // Point on the light for parameters (s, t) in [0,1]^2.
 inline Vec3 QuadLightPoint(const QuadLight& light, float s, float t) {

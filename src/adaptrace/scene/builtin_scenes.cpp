@@ -118,6 +118,28 @@ SceneDescription BigMeshScene() {
   return scene;
 }
 
+// The classic scene lit by the newer kinds of light instead of its square: a triangle light
+// above (soft shadows by the scene's method), a warm spot on the red sphere, a cool, dim
+// directional light from the left (hard shadows) and a dim sky.
+SceneDescription LightsScene() {
+  SceneDescription scene = ClassicScene();
+  scene.name = "builtin:lights";
+  scene.quad_lights.clear();
+  // Faces down: (v1 - v0) x (v2 - v0) points to -y.
+  scene.triangle_lights.push_back(
+      {{Vec3{-0.9f, 4.5f, -0.6f}, Vec3{0.9f, 4.5f, -0.6f}, Vec3{0.0f, 4.5f, 1.0f}}, {16, 15, 13}});
+  scene.spot_lights.push_back(MakeSpotLight({3.0f, 3.5f, 3.0f},
+                                            Vec3{1.3f, 0.7f, 0.9f} - Vec3{3.0f, 3.5f, 3.0f},
+                                            {30, 24, 16}, 0.12f, 0.3f));
+  scene.directional_lights.push_back(MakeDirectionalLight({1, -0.6f, -0.3f}, {0.25f, 0.3f, 0.4f}));
+  // A dim blue sky all round (32 rays per point under TPM: see docs/scene-format.md).
+  EnvironmentLight sky;
+  sky.colour = {0.06f, 0.08f, 0.12f};
+  scene.environment = sky;
+  scene.render.shadows = {Method::kTpm, 32, 0.01f};
+  return scene;
+}
+
 using Registry = std::map<std::string, std::pair<std::string, std::function<SceneDescription()>>>;
 
 const Registry& Scenes() {
@@ -129,6 +151,10 @@ const Registry& Scenes() {
         {"bigmesh",
          {"spheres (one mirror) and a card, the red sphere a 1M-triangle mesh; effects off",
           BigMeshScene}},
+        {"lights",
+         {"the default scene's spheres and card under a triangle light, a spot and a "
+          "directional light",
+          LightsScene}},
     };
     for (const PaperFigure& figure : PaperFigures()) r[figure.name] = {figure.summary, figure.make};
     for (const HardCase& c : HardCases()) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,6 +87,69 @@ struct QuadLight {
   float Area() const { return Length(Cross(edge_u, edge_v)); }
 };
 
+// A one-sided emitter on the triangle vertices[0..2], emitting towards
+// (v1 - v0) x (v2 - v0). Emissive meshes become one of these per triangle.
+struct TriangleLight {
+  std::array<Vec3, 3> vertices;
+  Rgb radiance{1.0f};
+  bool operator==(const TriangleLight&) const = default;
+  Vec3 Centroid() const { return (vertices[0] + vertices[1] + vertices[2]) / 3.0f; }
+  Vec3 Cross() const {
+    return adaptrace::Cross(vertices[1] - vertices[0], vertices[2] - vertices[0]);
+  }
+  Vec3 Normal() const { return Normalize(Cross()); }
+  float Area() const { return 0.5f * Length(Cross()); }
+};
+
+// A cone of light from `position` along `direction` (unit; the way the light travels):
+// radiant intensity `intensity` on the axis (the units of PointLight), scaled by the smooth
+// falloff of glTF's KHR_lights_punctual between the inner and the outer cone half-angles
+// (SpotFalloff, render/lights.h): full inside the inner, none outside the outer.
+struct SpotLight {
+  Vec3 position;
+  Vec3 direction{0, -1, 0};
+  Rgb intensity{1.0f};
+  float inner_cone_degrees = 0;
+  float outer_cone_degrees = 45;
+  bool operator==(const SpotLight&) const = default;
+};
+
+// Parallel light from infinitely far away, travelling along unit `direction`: `irradiance`
+// on a surface that faces it (glTF's lux), cos-weighted elsewhere.
+struct DirectionalLight {
+  Vec3 direction{0, -1, 0};
+  Rgb irradiance{1.0f};
+  bool operator==(const DirectionalLight&) const = default;
+};
+
+// For importers (glTF's KHR_lights_punctual): a spot from cone half-angles in radians, as
+// glTF gives them (inner defaults to 0, outer to pi/4 there), and a direction of any length.
+inline SpotLight MakeSpotLight(const Vec3& position, const Vec3& direction, const Rgb& intensity,
+                               float inner_cone_radians, float outer_cone_radians) {
+  constexpr float kDegrees = 57.29577951308232f;
+  return {position, Normalize(direction), intensity, inner_cone_radians * kDegrees,
+          outer_cone_radians * kDegrees};
+}
+inline DirectionalLight MakeDirectionalLight(const Vec3& direction, const Rgb& irradiance) {
+  return {Normalize(direction), irradiance};
+}
+
+// Light from infinitely far in every direction: a constant radiance `colour`, or an
+// equirectangular (latitude-longitude) map of radiance times `intensity`, turned by
+// `rotation_degrees` about +y. The map's top row looks along +y, its centre column along -z,
+// its columns go round towards +x (render/environment_light.h). Camera rays that miss
+// everything see it (in place of the background).
+struct EnvironmentLight {
+  Rgb colour{0.0f};  // without a map
+  std::string map;   // the map's file as the scene names it ("" = constant colour)
+  int map_width = 0, map_height = 0;
+  std::vector<Rgb> map_pixels;  // row-major, top row first, as read from the file
+  float intensity = 1;
+  float rotation_degrees = 0;
+  bool operator==(const EnvironmentLight&) const = default;
+  bool has_map() const { return !map_pixels.empty(); }
+};
+
 struct CameraDescription {
   Vec3 eye{0, 1, 5};
   Vec3 target{0, 1, 0};
@@ -119,6 +183,10 @@ struct SceneDescription {
   std::vector<TriangleMesh> meshes;
   std::vector<PointLight> point_lights;
   std::vector<QuadLight> quad_lights;
+  std::vector<TriangleLight> triangle_lights;  // area lights after the quad lights
+  std::vector<SpotLight> spot_lights;
+  std::vector<DirectionalLight> directional_lights;
+  std::optional<EnvironmentLight> environment;
   bool operator==(const SceneDescription&) const = default;
 
   size_t TriangleCount() const;

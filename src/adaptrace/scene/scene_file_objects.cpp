@@ -1,6 +1,8 @@
 #include <adaptrace/scene/mesh_loader.h>
 #include <adaptrace/scene/scene_file_reader.h>
 #include <adaptrace/scene/smooth_normals.h>
+#include <adaptrace/util/errors.h>
+#include <adaptrace/util/image_io.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -50,6 +52,52 @@ void ReadPointLight(const LocatedValue& value, SceneReader& reader) {
   light.position = ReadVec3(object.Required("position"), "\"position\"");
   ReadOptional(object, "intensity", light.intensity, ReadColour);
   reader.scene().point_lights.push_back(light);
+}
+
+// A light's "direction": any non-zero length, stored unit (one already unit within float
+// rounding as it is, so that written files read back equal).
+Vec3 ReadDirection(const CheckedObject& object, std::string_view key) {
+  const LocatedValue& value = object.Required(key);
+  const Vec3 direction = ReadVec3(value, Quoted(key));
+  if (std::abs(Dot(direction, direction) - 1) <= 1e-6f) return direction;
+  const Vec3 unit = Normalize(direction);
+  if (direction == Vec3(0.0f) || !IsFinite(unit) || unit == Vec3(0.0f))
+    value.Fail(fmt::format("{} must be a non-zero vector of finite length, got {}", Quoted(key),
+                           DescribeVec3(direction)));
+  return unit;
+}
+
+void ReadSpotLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(
+      value, "spot light",
+      {"type", "position", "direction", "intensity", "inner_cone_angle", "outer_cone_angle"});
+  SpotLight light;
+  light.position = ReadVec3(object.Required("position"), "\"position\"");
+  light.direction = ReadDirection(object, "direction");
+  ReadOptional(object, "intensity", light.intensity, ReadColour);
+  ReadOptional(object, "inner_cone_angle", light.inner_cone_degrees, ReadNonNegativeFloat);
+  ReadOptional(object, "outer_cone_angle", light.outer_cone_degrees, ReadPositiveFloat);
+  // KHR_lights_punctual's limits: 0 <= inner < outer <= 90 degrees.
+  if (light.outer_cone_degrees > 90)
+    object.Optional("outer_cone_angle")
+        ->Fail(fmt::format("\"outer_cone_angle\" must be at most 90 degrees, got {}",
+                           FloatText(light.outer_cone_degrees)));
+  if (!(light.inner_cone_degrees < light.outer_cone_degrees)) {
+    const LocatedValue* inner = object.Optional("inner_cone_angle");
+    (inner ? *inner : value)
+        .Fail(fmt::format("\"inner_cone_angle\" ({}) must be less than \"outer_cone_angle\" ({})",
+                          FloatText(light.inner_cone_degrees),
+                          FloatText(light.outer_cone_degrees)));
+  }
+  reader.scene().spot_lights.push_back(light);
+}
+
+void ReadDirectionalLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "directional light", {"type", "direction", "irradiance"});
+  DirectionalLight light;
+  light.direction = ReadDirection(object, "direction");
+  ReadOptional(object, "irradiance", light.irradiance, ReadColour);
+  reader.scene().directional_lights.push_back(light);
 }
 
 struct Parallelogram {
@@ -242,8 +290,9 @@ Vec3 TransformNormal(const Transform& transform, const Vec3& normal) {
   return Normalize(turned);
 }
 
+// `emitter`: the mesh of a mesh light, which has no material.
 void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneReader& reader,
-                  TriangleMesh& mesh) {
+                  TriangleMesh& mesh, bool emitter = false) {
   for (std::string_view inline_key : {"positions", "triangles", "normals"}) {
     if (const LocatedMember* conflict = object.value().FindMember(inline_key)) {
       conflict->FailAtKey(
@@ -256,7 +305,7 @@ void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneRe
   if (const LocatedValue* value = object.Optional("transform")) {
     transform = ReadTransform(*value, "\"transform\"");
   }
-  const int material = reader.MaterialOf(object);
+  const int material = emitter ? 0 : reader.MaterialOf(object);
   try {
     mesh = LoadMeshFile(reader.base_dir() / relative, transform, material);
   } catch (const MeshFileError& error) {
@@ -265,7 +314,8 @@ void ReadMeshFile(const CheckedObject& object, const LocatedValue& file, SceneRe
   }
 }
 
-void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMesh& mesh) {
+void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMesh& mesh,
+                    bool emitter = false) {
   if (!object.Optional("positions") && !object.Optional("triangles")) {
     object.Fail("mesh needs either \"file\" or inline \"positions\" and \"triangles\"");
   }
@@ -319,7 +369,7 @@ void ReadInlineMesh(const CheckedObject& object, SceneReader& reader, TriangleMe
       CheckFinite(mesh.normals.back(), normals[i], what, " after \"transform\"");
     }
   }
-  mesh.material = reader.MaterialOf(object);
+  if (!emitter) mesh.material = reader.MaterialOf(object);
 }
 
 // "smooth" (normals computed from the triangles, smooth_normals.h) and its "crease_angle":
@@ -364,11 +414,106 @@ void ReadMesh(const LocatedValue& value, SceneReader& reader) {
   reader.scene().meshes.push_back(std::move(mesh));
 }
 
+// Whether a triangle light has an area and a normal that float holds: what both kinds of
+// triangle light need (so a mesh light's triangles, written one by one, read back).
+bool HasArea(const TriangleLight& light) {
+  const Vec3 normal = light.Normal();
+  return SpansArea(light.vertices[1] - light.vertices[0], light.vertices[2] - light.vertices[0]) &&
+         IsFinite(normal) && !(normal == Vec3(0.0f)) && light.Area() > 0 &&
+         std::isfinite(light.Area());
+}
+
+void ReadTriangleLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "triangle light", {"type", "vertices", "radiance"});
+  const LocatedValue& vertices_value = object.Required("vertices");
+  const std::vector<LocatedValue>& vertices =
+      ExpectArrayOfSize(vertices_value, "\"vertices\"", 3, "points");
+  TriangleLight light;
+  for (size_t i = 0; i < 3; ++i)
+    light.vertices[i] = ReadVec3(vertices[i], Element("\"vertices\"", i));
+  if (!HasArea(light)) {
+    vertices_value.Fail(
+        "triangle light is degenerate: its \"vertices\" must span a finite, non-zero area");
+  }
+  ReadOptional(object, "radiance", light.radiance, ReadColour);
+  reader.scene().triangle_lights.push_back(light);
+}
+
+// A mesh light: every triangle of the mesh a one-sided triangle light of the same radiance
+// (emitting towards its winding's normal); triangles without area are left out.
+void ReadMeshLight(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "mesh light",
+                             {"type", "file", "positions", "triangles", "transform", "radiance"});
+  TriangleMesh mesh;
+  if (const LocatedValue* file = object.Optional("file"))
+    ReadMeshFile(object, *file, reader, mesh, true);
+  else
+    ReadInlineMesh(object, reader, mesh, true);
+  Rgb radiance(1.0f);
+  ReadOptional(object, "radiance", radiance, ReadColour);
+  size_t added = 0;
+  for (const auto& t : mesh.triangles) {
+    TriangleLight light{{mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]},
+                        radiance};
+    if (!HasArea(light)) continue;
+    reader.scene().triangle_lights.push_back(light);
+    ++added;
+  }
+  if (added == 0) object.Fail("mesh light has no triangle with a non-zero area");
+}
+
 }  // namespace
 
 void ReadLights(const LocatedValue& value, SceneReader& reader) {
-  ReadTypedArray(value, "lights", "light", {{"point", ReadPointLight}, {"quad", ReadQuadLight}},
+  ReadTypedArray(value, "lights", "light",
+                 {{"point", ReadPointLight},
+                  {"quad", ReadQuadLight},
+                  {"triangle", ReadTriangleLight},
+                  {"mesh", ReadMeshLight},
+                  {"spot", ReadSpotLight},
+                  {"directional", ReadDirectionalLight}},
                  reader);
+}
+
+void ReadEnvironment(const LocatedValue& value, SceneReader& reader) {
+  ExpectObject(value, "\"environment\"");
+  const CheckedObject object(value, "environment", {"colour", "map", "intensity", "rotation"});
+  EnvironmentLight light;
+  const LocatedValue* colour = object.Optional("colour");
+  const LocatedValue* map = object.Optional("map");
+  if (colour && map) {
+    object.value().FindMember("map")->FailAtKey(
+        "environment \"map\" cannot be combined with \"colour\"");
+  }
+  if (!colour && !map) object.Fail("environment needs either \"colour\" or \"map\"");
+  if (colour) light.colour = ReadColour(*colour, "\"colour\"");
+  if (map) {
+    light.map = ExpectString(*map, "\"map\"");
+    if (light.map.empty()) map->Fail("\"map\" must not be empty");
+    Image image;
+    try {
+      image = ReadImage(reader.base_dir() / light.map);
+    } catch (const InputError& error) {
+      map->Fail(fmt::format("cannot read environment map {}: {}", Quoted(light.map), error.what()));
+    }
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+      const Rgb& p = image.pixels[i];
+      if (IsFinite(p) && p.x >= 0 && p.y >= 0 && p.z >= 0) continue;
+      map->Fail(fmt::format(
+          "environment map {} has pixel ({}, {}) = {}: radiance must be finite "
+          "and >= 0",
+          Quoted(light.map), i % size_t(image.width), i / size_t(image.width), DescribeVec3(p)));
+    }
+    light.map_width = image.width, light.map_height = image.height;
+    light.map_pixels = std::move(image.pixels);
+  } else if (object.Optional("intensity") || object.Optional("rotation")) {
+    const char* key = object.Optional("intensity") ? "intensity" : "rotation";
+    object.value().FindMember(key)->FailAtKey(
+        fmt::format("environment {} applies only with a \"map\"", Quoted(key)));
+  }
+  ReadOptional(object, "intensity", light.intensity, ReadNonNegativeFloat);
+  ReadOptional(object, "rotation", light.rotation_degrees, ReadFloat);
+  reader.scene().environment = std::move(light);
 }
 
 void ReadObjects(const LocatedValue& value, SceneReader& reader) {

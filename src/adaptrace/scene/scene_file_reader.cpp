@@ -136,9 +136,10 @@ struct TopLevelSection {
   SectionReader read;
 };
 constexpr TopLevelSection kTopLevelSections[] = {
-    {"camera", ReadCamera},       {"image", ReadImage},        {"background", ReadBackground},
-    {"ambient", ReadAmbient},     {"max_depth", ReadMaxDepth}, {"render", ReadRender},
-    {"materials", ReadMaterials}, {"lights", ReadLights},      {"objects", ReadObjects},
+    {"camera", ReadCamera},           {"image", ReadImage},        {"background", ReadBackground},
+    {"ambient", ReadAmbient},         {"max_depth", ReadMaxDepth}, {"render", ReadRender},
+    {"materials", ReadMaterials},     {"lights", ReadLights},      {"objects", ReadObjects},
+    {"environment", ReadEnvironment},
 };
 
 }  // namespace

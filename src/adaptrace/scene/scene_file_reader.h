@@ -88,6 +88,7 @@ using SectionReader = void (*)(const LocatedValue& value, SceneReader& reader);
 // The sections with files of their own.
 void ReadLights(const LocatedValue& value, SceneReader& reader);   // scene_file_objects.cpp
 void ReadObjects(const LocatedValue& value, SceneReader& reader);  // scene_file_objects.cpp
+void ReadEnvironment(const LocatedValue& value, SceneReader& reader);  // scene_file_objects.cpp
 void ReadRender(const LocatedValue& value, SceneReader& reader);   // scene_file_render.cpp
 
 // Which keys an effect's "render" object takes follows from its methods: "eps" only means

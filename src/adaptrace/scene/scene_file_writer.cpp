@@ -164,7 +164,38 @@ std::string SceneToJson(const SceneDescription& scene) {
                       {"edge_v", Vec3Json(light.edge_v)},
                       {"radiance", Vec3Json(light.radiance)}});
   }
+  for (const TriangleLight& light : scene.triangle_lights) {  // a mesh light's one by one
+    lights.push_back(
+        {{"type", "triangle"},
+         {"vertices",
+          {Vec3Json(light.vertices[0]), Vec3Json(light.vertices[1]), Vec3Json(light.vertices[2])}},
+         {"radiance", Vec3Json(light.radiance)}});
+  }
+  for (const SpotLight& light : scene.spot_lights) {
+    lights.push_back({{"type", "spot"},
+                      {"position", Vec3Json(light.position)},
+                      {"direction", Vec3Json(light.direction)},
+                      {"intensity", Vec3Json(light.intensity)},
+                      {"inner_cone_angle", FloatJson(light.inner_cone_degrees)},
+                      {"outer_cone_angle", FloatJson(light.outer_cone_degrees)}});
+  }
+  for (const DirectionalLight& light : scene.directional_lights) {
+    lights.push_back({{"type", "directional"},
+                      {"direction", Vec3Json(light.direction)},
+                      {"irradiance", Vec3Json(light.irradiance)}});
+  }
   root["lights"] = lights;
+  if (const std::optional<EnvironmentLight>& environment = scene.environment) {
+    OrderedJson object = OrderedJson::object();
+    if (environment->map.empty()) {
+      object["colour"] = Vec3Json(environment->colour);
+    } else {  // the file it was read from, relative to the scene file
+      object["map"] = environment->map;
+      object["intensity"] = FloatJson(environment->intensity);
+      object["rotation"] = FloatJson(environment->rotation_degrees);
+    }
+    root["environment"] = object;
+  }
 
   OrderedJson objects = OrderedJson::array();
   for (const Sphere& sphere : scene.spheres) {

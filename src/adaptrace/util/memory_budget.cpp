@@ -94,7 +94,8 @@ double SceneGeometryBytes(const SceneDescription& scene) {
   // Spheres and quads: Embree's primitives and their BVH, about as much as a triangle each.
   bytes += kMeshBytesPerTriangle *
            static_cast<double>(scene.spheres.size() +
-                               2 * (scene.quads.size() + scene.quad_lights.size()));
+                               2 * (scene.quads.size() + scene.quad_lights.size()) +
+                               scene.triangle_lights.size());
   return bytes;
 }
 
