@@ -4,8 +4,8 @@
 //
 //   build/adaptrace_lights_bench --benchmark_counters_tabular=true
 //
-// Lights/<light>/<method>: ns per shading point (ns_per_point) and per shadow ray
-// (ns_per_ray), <light> one of
+// Lights/<light>/<method>: CPU time per shading point (per_point) and per shadow ray
+// (per_ray), and shadow rays per point, <light> one of
 //   quad       the classic scene's 1.5 x 1.5 square light (the yardstick)
 //   triangles  the same square as two triangle lights
 //   triangle   one triangle light, half of the square
@@ -118,12 +118,12 @@ void BM_Lights(benchmark::State& state) {
     shaded += points.size();
   }
   benchmark::DoNotOptimize(sink);
-  state.counters["ns_per_point"] =
-      benchmark::Counter(static_cast<double>(shaded) * 1e-9,
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // CPU seconds per point and per ray (printed with SI prefixes: 280n = 280 ns).
+  state.counters["per_point"] = benchmark::Counter(
+      static_cast<double>(shaded), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["rays_per_point"] = static_cast<double>(rays) / static_cast<double>(shaded);
-  state.counters["ns_per_ray"] = benchmark::Counter(
-      static_cast<double>(rays) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_ray"] = benchmark::Counter(
+      static_cast<double>(rays), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(kLights[light]) + "/" + kMethods[method]);
 }
 

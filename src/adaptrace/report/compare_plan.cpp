@@ -288,9 +288,9 @@ std::string WhyEffectHasNoPoints(const SceneDescription& scene, Effect effect) {
     case Effect::kAa:
       return "";  // every pixel is a point
     case Effect::kShadows:
-      if (scene.quad_lights.empty())
-        return "it has no quad light (soft shadows come from area lights; point lights cast "
-               "hard shadows only)";
+      if (scene.quad_lights.empty() && scene.triangle_lights.empty() && !scene.environment)
+        return "it has no quad light, triangle light or environment (soft shadows come from "
+               "those; point, spot and directional lights cast hard shadows only)";
       return "";
     case Effect::kGlossy: {
       if (scene.max_depth < 1) return "its max_depth is 0, so nothing is reflected";
