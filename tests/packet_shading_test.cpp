@@ -76,6 +76,7 @@ struct PacketCase {
   SceneDescription (*scene)();
   Method shadows;
   int shadow_rays = 8;
+  int glossy_rays = 0;  // > 0: uniform glossy reflection (with MIS, the default)
 };
 void PrintTo(const PacketCase& c, std::ostream* out) { *out << c.name; }
 
@@ -90,6 +91,8 @@ TEST_P(PacketShading, EqualsShadingEachRayAlone) {
   description.render = {};  // the case's shadows only (builtin:default turns on more)
   description.render.shadows.method = GetParam().shadows;
   description.render.shadows.rays = GetParam().shadow_rays;
+  if (GetParam().glossy_rays > 0)
+    description.render.glossy = {Method::kUniform, GetParam().glossy_rays};
   const Scene scene(description);
   const Integrator integrator(scene, description.render);
   const RandomStream random(0x5eed);
@@ -156,6 +159,8 @@ INSTANTIATE_TEST_SUITE_P(
         PacketCase{"TriangleTpm", TriangleScene, Method::kTpm},
         PacketCase{"TriangleSqm", TriangleScene, Method::kSqm},
         PacketCase{"ManyTrianglesHard", ManyTriangles, Method::kBaseline},
+        // The glossy sphere's lobe and light samples (MIS with triangle lights and the sky).
+        PacketCase{"TriangleGlossyMis", TriangleScene, Method::kBaseline, 8, 6},
         PacketCase{"ManyTrianglesUniform4", ManyTriangles, Method::kUniform, 4},
         PacketCase{"BuiltinLights", [] { return MakeBuiltinScene("lights"); }, Method::kBaseline},
         PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kBaseline}),

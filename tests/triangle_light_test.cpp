@@ -3,6 +3,7 @@
 // unbiased at a penumbra point against the closed-form visible part, the scene file's
 // triangle and mesh lights, and picking by power among many.
 #include <adaptrace/render/direct_lighting.h>
+#include <adaptrace/render/integrator.h>
 #include <adaptrace/render/lights.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/render/triangle_light_sampling.h>
@@ -242,6 +243,26 @@ TEST(TriangleShadow, HardAndCornerTestAtLitAndUmbraPoints) {
         lighting.Estimate(testing::PointAt(under, n, scene.material(0)), RandomStream(5), counts);
     EXPECT_EQ(dark, Rgb(0.0f)) << static_cast<int>(method);
   }
+}
+
+// Camera rays see a triangle light's radiance from its front, nothing from its back, and
+// hit it as the area light after the quad lights.
+TEST(TriangleLight, IsSeenFromItsFrontOnly) {
+  SceneDescription d = EmptyScene();
+  d.quad_lights.push_back({{10, 5, 10}, {1, 0, 0}, {0, 0, 1}, Rgb(1.0f)});  // out of the way
+  d.triangle_lights.push_back(kTriangle);
+  const Scene scene(d);
+  const Integrator integrator(scene, {});
+  Ray up, down;
+  up.origin = {0, 0, 0}, up.direction = {0, 1, 0};
+  down.origin = {0, 4, 0}, down.direction = {0, -1, 0};
+  SurfaceHit hit;
+  ASSERT_TRUE(scene.accelerator().Intersect(up, &hit));
+  EXPECT_EQ(hit.light, 1);
+  EXPECT_NEAR(hit.point.y, 2.0f, 1e-6f);
+  PixelCounts counts;
+  EXPECT_EQ(integrator.Li(up, {}, RandomStream(1), counts), kTriangle.radiance);
+  EXPECT_EQ(integrator.Li(down, {}, RandomStream(1), counts), Rgb(0.0f));
 }
 
 // Many triangle lights: one picked per point by power, divided by its probability; the
