@@ -16,7 +16,7 @@ namespace adaptrace {
 namespace {
 
 // What an Embree geometry stands for, so a hit can be turned into a SurfaceHit.
-enum class GeometryKind { kSpheres, kQuads, kMesh };
+enum class GeometryKind { kSpheres, kQuads, kMesh, kTriangleLights };
 
 struct GeometryRecord {
   GeometryKind kind = GeometryKind::kSpheres;
@@ -30,6 +30,7 @@ struct GeometryRecord {
   int mesh_index = -1;             // kMesh
   // kQuads, kMesh: the vertex buffer of each time step (float3), for volume queries.
   std::array<const float*, 2> vertices{};
+  int first_light = 0;  // kTriangleLights: light index of primID 0
 };
 
 void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
@@ -298,6 +299,12 @@ struct Accelerator::Impl {
       const auto& tri = q.impl->scene.meshes[record.mesh_index].triangles[args->primID];
       for (int c = 0; c < 3; ++c) v[c] = VertexAt(record, tri[c], q.time);
       count = 3;
+    } else if (record.kind == GeometryKind::kTriangleLights) {
+      const int light = record.first_light + static_cast<int>(args->primID);
+      if (light == q.light) return false;  // the light itself
+      const auto& tri = q.impl->scene.triangle_lights[args->primID].vertices;
+      for (int c = 0; c < 3; ++c) v[c] = tri[c];
+      count = 3;
     } else {
       return false;  // spheres: the sphere scene's query
     }
@@ -314,6 +321,29 @@ struct Accelerator::Impl {
         SphereMayTouch(*q.pyramid, q.impl->SphereCentre(s, q.time), s.radius))
       return Stop(args, q);
     return false;
+  }
+
+  // Triangle lights: static, visible emitters like the quad lights; their hits' light index
+  // follows the quad lights' (SurfaceHit::light).
+  void AddTriangleLights() {
+    const auto& lights = scene.triangle_lights;
+    if (lights.empty()) return;
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          3 * lights.size()));
+    auto* index = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), lights.size()));
+    for (size_t k = 0; k < lights.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        const Vec3& p = lights[k].vertices[c];
+        v[9 * k + 3 * c + 0] = p.x, v[9 * k + 3 * c + 1] = p.y, v[9 * k + 3 * c + 2] = p.z;
+        index[3 * k + c] = static_cast<unsigned>(3 * k + c);
+      }
+    GeometryRecord record;
+    record.kind = GeometryKind::kTriangleLights;
+    record.first_light = static_cast<int>(scene.quad_lights.size());
+    Attach(geometry, std::move(record));
   }
 
   // Embree gives geomID, primID, u, v and Ng; turn them into what shading needs. Always
@@ -363,6 +393,17 @@ struct Accelerator::Impl {
         material = mesh.material;
         break;
       }
+      case GeometryKind::kTriangleLights: {
+        const auto& tri = scene.triangle_lights[prim_id].vertices;
+        const Vec3 e1 = tri[1] - tri[0], e2 = tri[2] - tri[0];
+        geometric_normal = Normalize(Cross(e1, e2));
+        shading_normal = geometric_normal;
+        point = OntoPlane(point, tri[0], geometric_normal);
+        scale = MaxComponent(Max(AbsVec(e1), AbsVec(e2)));
+        material = -1;
+        light = record.first_light + static_cast<int>(prim_id);
+        break;
+      }
     }
     // Moving surfaces keep origin + t * direction and its errors.
     if (record.moving)
@@ -407,6 +448,7 @@ Accelerator::Accelerator(const SceneDescription& scene) : impl_(std::make_unique
     m.AddQuads(moving);
   }
   for (size_t i = 0; i < scene.meshes.size(); ++i) m.AddMesh(static_cast<int>(i));
+  m.AddTriangleLights();
   rtcCommitScene(m.rtc_scene);
   m.CheckError("building the BVH");
 }
@@ -493,6 +535,12 @@ bool Accelerator::BlocksAll(const LightPyramid& pyramid, float time, int light) 
     case GeometryKind::kMesh: {
       const auto& tri = m.scene.meshes[record.mesh_index].triangles[prim];
       for (int c = 0; c < 3; ++c) v[c] = Impl::VertexAt(record, tri[c], time);
+      return PolygonBlocksAll(pyramid, v, 3);
+    }
+    case GeometryKind::kTriangleLights: {
+      if (record.first_light + static_cast<int>(prim) == light) return false;
+      const auto& tri = m.scene.triangle_lights[prim].vertices;
+      for (int c = 0; c < 3; ++c) v[c] = tri[c];
       return PolygonBlocksAll(pyramid, v, 3);
     }
   }

@@ -63,7 +63,7 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
     surface[i] = false, sp.material[i] = nullptr;
     if (i >= count) continue;
     if (!hits.found[i]) {
-      colours[i] = scene_.description().background;
+      colours[i] = Background(rays[i]);
       continue;
     }
     if (hits.light[i] >= 0) {
@@ -246,9 +246,13 @@ void Integrator::TraceLobeSamples(const GlossyLobe& glossy, const ShadingPoint& 
       HitPacket hits;
       scene_.accelerator().IntersectPacket(rays, m, &hits);
       ShadePacket(rays, hits, m, paths, shared, seen, {state.depth + 1, true});
-      if (lights)
+      if (lights) {
         for (int j = 0; j < m; ++j)
           if (hits.found[j] && hits.light[j] >= 0) seen[j] *= lights->LobeWeight(rays[j].direction);
+        if (lights->has_environment())  // escaped rays see the environment
+          for (int j = 0; j < m; ++j)
+            if (!hits.found[j]) seen[j] *= lights->EnvironmentLobeWeight(rays[j].direction);
+      }
       if (keys)
         for (int j = 0; j < m; ++j)
           keys[order[p + j]] = hits.found[j] ? SurfaceKey{true, hits.material[j], hits.light[j],

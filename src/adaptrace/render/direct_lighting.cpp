@@ -1,4 +1,5 @@
 #include <adaptrace/adaptive/adaptive.h>
+#include <adaptrace/render/auto_light.h>
 #include <adaptrace/render/direct_lighting.h>
 #include <adaptrace/render/light_sample.h>
 #include <adaptrace/render/lights.h>
@@ -17,6 +18,11 @@ DirectLighting::DirectLighting(const Scene& scene, const EffectSettings& shadows
       light_sampling_(light_sampling),
       auto_settings_(auto_settings) {
   for (const QuadLight& light : scene.description().quad_lights) light_corners_.emplace_back(light);
+  for (const SpotLight& light : scene.description().spot_lights) spot_cones_.emplace_back(light);
+  spot_or_directional_ =
+      !scene.description().spot_lights.empty() || !scene.description().directional_lights.empty();
+  SetUpTriangleLights();
+  if (scene.description().environment) environment_.emplace(*scene.description().environment);
 }
 
 namespace {
@@ -56,11 +62,14 @@ void VisibleTargets(const Accelerator& accelerator, const Vec3& origin, float ti
 Rgb DirectLighting::Estimate(const ShadingPoint& sp, const RandomStream& path,
                              PixelCounts& counts) const {
   Rgb radiance = PointLights(sp, counts);
+  if (spot_or_directional_) radiance += SpotAndDirectionalLights(sp, counts);
   const auto& lights = scene_.description().quad_lights;
   for (int i = 0; i < static_cast<int>(lights.size()); ++i) {
     if (!QuadLightReaches(light_corners_[i], sp.point, sp.normal)) continue;
     radiance += EstimateQuadLight(i, sp, path, counts);
   }
+  if (!triangle_lights_.empty()) radiance += TriangleLights(sp, path, counts);
+  if (environment_) radiance += EnvironmentLighting(sp, path, counts);
   return radiance;
 }
 
@@ -179,89 +188,46 @@ void DirectLighting::AddUniformSamples(const QuadLightSamples& samples, const Sh
                     [&](const LightSampleSums& sample) { sums += sample; });
 }
 
-DirectLighting::Certificate DirectLighting::Certify(int index, const ShadingPoint& sp,
-                                                    PixelCounts& counts) const {
-  const QuadLightCorners& light = light_corners_[index];
-  const std::array<Vec3, 4> corners = {light.corner(0), light.corner(1), light.corner(2),
-                                       light.corner(3)};
+LightCertificate CertifyLight(const Accelerator& accelerator, const ShadingPoint& sp,
+                              const std::array<Vec3, 4>& corners, int light, PixelCounts& counts) {
   // The volume tests need the whole light above the surface through the rays' origin.
-  if (!LightAbovePlane(sp.origin, sp.normal, corners)) return Certificate::kNone;
+  if (!LightAbovePlane(sp.origin, sp.normal, corners)) return LightCertificate::kNone;
   const LightPyramid pyramid = MakeLightPyramid(sp.origin, sp.normal, corners, kShadowRayEnd);
-  const Accelerator& accelerator = scene_.accelerator();
-  if (!accelerator.MayBlock(pyramid, sp.time, index)) return Certificate::kLit;
+  if (!accelerator.MayBlock(pyramid, sp.time, light)) return LightCertificate::kLit;
   ++counts.rays.shadow;  // the umbra test traces the ray to the first corner
-  return accelerator.BlocksAll(pyramid, sp.time, index) ? Certificate::kBlocked
-                                                        : Certificate::kNone;
+  return accelerator.BlocksAll(pyramid, sp.time, light) ? LightCertificate::kBlocked
+                                                        : LightCertificate::kNone;
 }
 
 DirectLighting::LightEstimate DirectLighting::AutoMethod(int index, const ShadingPoint& sp,
                                                          const RandomStream& random,
                                                          PixelCounts& counts) const {
-  const Certificate certificate = Certify(index, sp, counts);
-  const bool lit = certificate == Certificate::kLit;
-  const bool specular = HasSpecularLobe(*sp.material);
+  const QuadLightCorners& light = light_corners_[index];
+  const LightCertificate certificate = CertifyLight(
+      scene_.accelerator(), sp,
+      {light.corner(0), light.corner(1), light.corner(2), light.corner(3)}, index, counts);
+  const bool lit = certificate == LightCertificate::kLit;
   LightEstimate estimate;
-  if (certificate == Certificate::kBlocked) {  // the umbra: exactly zero
+  if (certificate == LightCertificate::kBlocked) {  // the umbra: exactly zero
     estimate.umbra = true;
     return estimate;
   }
-  if (lit && !specular) {  // the exact unoccluded light, as FPM's fully lit points get it
+  if (lit && !HasSpecularLobe(*sp.material)) {  // the exact unoccluded light, as FPM's lit points
     estimate.sums = {1, 1, Rgb(0.0f), 1};
     return estimate;
   }
-  // The light as auto's domain: sample k is sample k of the uniform pattern; what it says
-  // about the light's share at the point is the diffuse term with its visibility (the
-  // estimate divides by the exact irradiance, so an unblocked sample is exact) plus its
-  // specular term. Certainly lit: the specular lobe's samples need no ray.
-  struct AutoLight {
-    const DirectLighting& lighting;
-    int index;
-    const ShadingPoint& sp;
-    const RandomStream& random;
-    PixelCounts& counts;
-    bool assume_visible;
-    QuadLightSamples samples;
-    Rgb diffuse;  // kd / pi * E: the diffuse share of a fully visible sample
-    LightSampleSums sums;
-    int visible = 0, blocked = 0;
-
-    void DrawInto(int begin, int end, BlockedMean& mean) {
-      lighting.ForUniformSamples(samples, sp, random, begin, end, assume_visible, counts,
-                                 [&](const LightSampleSums& sample) {
-                                   sums += sample;
-                                   const bool seen = sample.visible_weight > 0;
-                                   if (sample.total_weight > 0) (seen ? visible : blocked) += 1;
-                                   const float area = lighting.light_corners_[index].area;
-                                   mean.Add((seen ? diffuse : Rgb(0.0f)) + sample.specular * area);
-                                 });
-    }
-    bool Gated() const { return visible > 0 && blocked > 0; }  // a penumbra
-    // Samples that all agree, with no certificate that the rest of the light agrees too,
-    // show no spread however thin the occluder they missed: they are charged the variance
-    // of half a disagreeing sample (p = 1/2 in n + 1), at the scale of the light's share.
-    float ErrorFloor(int n) const {
-      if (assume_visible || Gated() || n <= 0) return 0;
-      const float p = 0.5f / static_cast<float>(n + 1);
-      const Rgb variance = diffuse * diffuse * (p * (1 - p) / static_cast<float>(n));
-      return RelativeSquaredError(variance, visible > 0 ? diffuse : Rgb(0.0f));
-    }
-  } domain{
-      *this,
-      index,
-      sp,
-      random,
-      counts,
-      lit,
-      SamplesOf(index, sp),
-      sp.material->diffuse / kPi * QuadLightIrradiance(light_corners_[index], sp.point, sp.normal),
-      {},
-      0,
-      0};
+  const QuadLightSamples samples = SamplesOf(index, sp);
+  auto domain = MakeAutoLightDomain(
+      [&](int begin, int end, bool assume_visible, const auto& on_sample) {
+        ForUniformSamples(samples, sp, random, begin, end, assume_visible, counts, on_sample);
+      },
+      lit, sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal),
+      light.area);
   const AutoResult result = Auto(domain, auto_settings_);
   counts.effect(Effect::kShadows).AddError(result.error);
   estimate.sums = domain.sums;
   estimate.refined = result.refined;
-  estimate.by_solid_angle = domain.samples.by_solid_angle();
+  estimate.by_solid_angle = samples.by_solid_angle();
   return estimate;
 }
 
