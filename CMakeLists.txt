@@ -19,6 +19,9 @@ option(ADAPTRACE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSaniti
 option(ADAPTRACE_TSAN "Build with ThreadSanitizer" OFF)
 option(ADAPTRACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADAPTRACE_BUILD_BENCH "Build the benchmarks" ON)
+# Rendering across processes (src/adaptrace/distributed/, docs/distributed.md): built when
+# MPI is found; without a launcher (mpirun, srun) the binary runs as one process either way.
+option(ADAPTRACE_MPI "Build MPI support (when find_package(MPI) finds it)" ON)
 # libFuzzer targets (fuzz/, clang only): just the library and the fuzzers, under ASan + UBSan.
 option(ADAPTRACE_FUZZ "Build only the library and the libFuzzer targets (clang)" OFF)
 
@@ -109,11 +112,30 @@ foreach(asset IN LISTS ADAPTRACE_ASSETS)
     COMMENT "Embedding ${asset_name}" VERBATIM)
   list(APPEND ADAPTRACE_SOURCES ${asset_source})
 endforeach()
+set(adaptrace_has_mpi OFF)
+if(ADAPTRACE_MPI AND NOT ADAPTRACE_FUZZ)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(adaptrace_has_mpi ON)
+  endif()
+endif()
+# distributed/mpi_*.cpp need <mpi.h>; distributed/single_process.cpp stands in without it.
+if(adaptrace_has_mpi)
+  list(FILTER ADAPTRACE_SOURCES EXCLUDE REGEX "/distributed/single_process\\.cpp$")
+  message(STATUS "adaptrace: MPI support on (${MPI_C_LIBRARIES})")
+else()
+  list(FILTER ADAPTRACE_SOURCES EXCLUDE REGEX "/distributed/mpi_[^/]*\\.cpp$")
+  message(STATUS "adaptrace: MPI support off")
+endif()
 add_library(adaptrace_core STATIC ${ADAPTRACE_SOURCES})
 target_include_directories(adaptrace_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(adaptrace_core
   PUBLIC TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE embree OpenEXR::OpenEXR assimp::assimp PkgConfig::STB Boost::headers)
+if(adaptrace_has_mpi)
+  target_link_libraries(adaptrace_core PRIVATE MPI::MPI_C)
+  target_compile_definitions(adaptrace_core PUBLIC ADAPTRACE_HAS_MPI=1)
+endif()
 
 if(ADAPTRACE_FUZZ)
   add_subdirectory(fuzz)

@@ -1,5 +1,6 @@
 // adaptrace: adaptive distributed ray tracing. See `adaptrace --help`.
 
+#include <adaptrace/distributed/session.h>
 #include <fmt/format.h>
 
 #include <string>
@@ -25,6 +26,8 @@ std::string ErrorLine(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun or srun: MPI for the whole run (docs/distributed.md); nothing otherwise.
+  const adaptrace::distributed::Session session(argc, argv);
   CLI::App app{"adaptrace: a CPU renderer for adaptive distributed ray tracing"};
   // Before the subcommands are added: they copy it.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
@@ -45,16 +48,25 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // under MPI only the root's output is seen
+    if (code != 0) adaptrace::distributed::FailBeforeStart(e.what());
+    return code;
+  }
+  // Only `render` shares its work between processes; the root runs the other commands.
+  if (!commands.front().app->parsed()) {
+    adaptrace::distributed::NothingToShare();
+    if (!adaptrace::distributed::IsRoot()) return 0;
   }
   try {
     for (const adaptrace::cli::Command& command : commands)
       if (command.app->parsed()) command.run();
   } catch (const adaptrace::cli::Interrupted& e) {
-    fmt::print(stderr, "{}\n", e.what());
+    if (adaptrace::distributed::FailBeforeStart(e.what())) fmt::print(stderr, "{}\n", e.what());
     return adaptrace::cli::kInterruptedExitCode;
   } catch (const std::exception& e) {  // InputError and anything unexpected alike
-    fmt::print(stderr, "{}\n", ErrorLine(e.what()));
+    // Under MPI the root reports an error before the render once, whichever rank had it.
+    if (adaptrace::distributed::FailBeforeStart(e.what()))
+      fmt::print(stderr, "{}\n", ErrorLine(e.what()));
     return 1;
   }
   return 0;

@@ -1,6 +1,7 @@
 // adaptrace render [SCENE] [-o out.png] [--exr out.exr] [--width W] [--height H]
 //                  [--threads N] [--seed S] [--stats F] [--heatmap F] [--frame] ...
 
+#include <adaptrace/distributed/session.h>
 #include <adaptrace/render/film.h>
 #include <adaptrace/render/renderer.h>
 #include <adaptrace/report/heatmaps.h>
@@ -244,7 +245,9 @@ void RunRender(const RenderArguments& args) {
       PlanHeatmaps(args.heatmap, args.heatmap_effect, description.render);
   const std::vector<OutputFile> outputs = Outputs(args, heatmap_files);
   CheckDistinctOutputs(outputs);
-  for (const OutputFile& output : outputs) CheckWritable(output.path);
+  // Under MPI only the root writes.
+  if (distributed::IsRoot())
+    for (const OutputFile& output : outputs) CheckWritable(output.path);
   WarnAboutSettings(args, description);
   const int threads = ThreadsToUse(args.threads);
 
@@ -255,14 +258,20 @@ void RunRender(const RenderArguments& args) {
     return Scene(std::move(description));
   }();
   if (interrupted) throw Interrupted("adaptrace: interrupted before rendering; nothing written");
+  // Under MPI: every rank got this far (or the root reports the first one's error).
+  distributed::AgreeToStart();
+  const std::unique_ptr<TileExchange> exchange =
+      distributed::MakeTileExchange(&interrupted, threads);
   RenderOptions options;
   options.settings = scene.description().render;
   options.threads = threads;
   options.seed = seed;
   options.tile_size = args.tile_size;
   options.show_progress = !args.quiet;
-  options.cancel = &interrupted;
+  options.cancel = exchange ? exchange->cancel() : &interrupted;
+  options.exchange = exchange.get();
   const RenderResult result = Render(scene, options);
+  if (!distributed::IsRoot()) return;  // the root has the image
 
   const Image image = result.film.ToImage();
   if (!args.png.empty()) WritePng(args.png, image);
@@ -271,6 +280,14 @@ void RunRender(const RenderArguments& args) {
       WriteHeatmaps(heatmap_files, heatmap_scale, options, result);
   if (!args.stats.empty()) {
     nlohmann::json stats = RenderStatsJson(scene.description(), options, result);
+    stats["processes"] = distributed::Processes();
+    stats["tiles_per_process"] = result.tiles_per_process;
+    if (exchange) {  // what the root received (docs/distributed.md)
+      const distributed::GatherStats gathered = distributed::Gathered(exchange.get());
+      stats["gather"] = {{"messages", gathered.messages},
+                         {"bytes", gathered.bytes},
+                         {"seconds", gathered.seconds}};
+    }
     if (!bounds.Empty())
       stats["bounds"] = {{"min", {bounds.min.x, bounds.min.y, bounds.min.z}},
                          {"max", {bounds.max.x, bounds.max.y, bounds.max.z}}};
@@ -286,7 +303,11 @@ void RunRender(const RenderArguments& args) {
                     result.pixels_done, total, fmt::join(written, ", ")));
   }
   if (!args.quiet) {
-    fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
+    std::string summary = RenderSummary(options, result);
+    if (distributed::Processes() > 1)  // "... on 4 threads in 2 processes: ..."
+      summary.insert(std::min(summary.find(':'), summary.size()),
+                     fmt::format(" in {} processes", distributed::Processes()));
+    fmt::print(stderr, "adaptrace: {}\n", summary);
     fmt::print(stderr, "  bounds  {}\n", FormatBounds(bounds));
     if (args.frame) {
       const CameraDescription& c = scene.description().camera;

@@ -4,6 +4,8 @@
 //   Embree     seen only by accel/accelerator.cpp (and bench/ray_recorder.cpp, which wraps
 //              Embree's query functions for the benchmarks' ray log)
 //   SIMD       intrinsics only in packets/simd_lanes.h
+//   MPI        <mpi.h> only in distributed/, which builds on render/ and report/ and is
+//              included by nothing in the library (the CLI and the tests use it)
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -137,6 +139,38 @@ TEST(Architecture, SimdIntrinsicsOnlyInSimdLanes) {
     }
   }
   EXPECT_GT(in_lanes, 0) << "the pattern finds no intrinsics in " << lanes;
+  EXPECT_TRUE(found.empty()) << Joined(found);
+}
+
+TEST(Architecture, OnlyDistributedSeesMpi) {
+  std::vector<std::string> found;
+  int in_distributed = 0;
+  for (const std::string folder : kCodeFolders) {
+    if (!fs::exists(SourceRoot() / folder)) continue;
+    for (const Include& i : IncludesUnder(folder)) {
+      if (i.target != "mpi.h") continue;
+      if (StartsWith(i.file, "src/adaptrace/distributed/")) {
+        ++in_distributed;
+        continue;
+      }
+      found.push_back(i.file + ":" + std::to_string(i.line) + " includes <mpi.h>");
+    }
+  }
+  EXPECT_GT(in_distributed, 0) << "no <mpi.h> found in src/adaptrace/distributed/";
+  EXPECT_TRUE(found.empty()) << Joined(found);
+}
+
+TEST(Architecture, DistributedIncludesOnlyWhatItMay) {
+  // distributed/ may build on everything below it (render/, report/ and what they use);
+  // the library's other folders must not depend on it.
+  const auto found_packets = Violations("src/adaptrace/distributed", {"adaptrace/packets/"});
+  EXPECT_TRUE(found_packets.empty()) << Joined(found_packets);
+  std::vector<std::string> found;
+  for (const std::string folder :
+       {"util", "samplers", "scene", "accel", "render", "packets", "adaptive", "report"}) {
+    const auto v = Violations("src/adaptrace/" + folder, {"adaptrace/distributed/"});
+    found.insert(found.end(), v.begin(), v.end());
+  }
   EXPECT_TRUE(found.empty()) << Joined(found);
 }
 

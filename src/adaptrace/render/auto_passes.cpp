@@ -39,7 +39,7 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
   std::array<bool, kEffectCount> tracked{};
   for (Effect e : kAllEffects)
     tracked[static_cast<int>(e)] = options.settings[e].method != Method::kBaseline;
-  RenderResult result{Film(width, height, tracked), {}, 0, 0, false, 0, {}};
+  RenderResult result{Film(width, height, tracked), {}, 0, 0, false, 0, {}, {}};
   result.film.TrackErrorEstimate();
   const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
   const PixelEstimator estimator(scene, options.settings, options.seed);
@@ -63,13 +63,14 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
   std::vector<uint8_t> active(size, 1);
   std::atomic<size_t> pixels_done{0};
   bool stopped = false;
+  uint64_t tiles_rendered = 0;
   for (int count = schedule.first(), pass = 0;; count = schedule.Next(count), ++pass) {
     size_t work = 0;
     for (uint8_t a : active) work += a;
     ProgressReporter progress(
         pass == 0 ? std::string("render") : fmt::format("pass {} ({} samples)", pass, count), work,
         options.show_progress);
-    ForEachTile(tiles, threads, effect_ticks, [&](const Tile& tile) {
+    const auto render_tile = [&](const Tile& tile) {
       size_t done = 0;
       for (int y = tile.y0; y < tile.y1; ++y)
         for (int x = tile.x0; x < tile.x1; ++x) {
@@ -87,8 +88,32 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
         }
       progress.Add(done, 0);
       if (pass == 0) pixels_done += done;
-    });
-    if (cancelled()) {
+      return done;
+    };
+    bool others_cancelled = false;
+    if (TileExchange* exchange = options.exchange) {
+      // The pixels travel as states after the pass (ShareAutoPixels), not with the tiles.
+      exchange->BeginPass(tiles, nullptr, progress);
+      ForEachTileFrom(
+          tiles, [&] { return exchange->NextTile(); }, threads, effect_ticks,
+          [&](int index, const Tile& tile) {
+            exchange->TileDone(index, nullptr, {}, render_tile(tile));
+          });
+      RenderCounts unused;
+      size_t done_elsewhere = 0;
+      exchange->EndPass(unused, done_elsewhere);
+      const TileExchange::SharedPixels shared = exchange->ShareAutoPixels(pixels, active);
+      for (size_t i : shared.from_others) {
+        const int x = static_cast<int>(i % width), y = static_cast<int>(i / width);
+        result.film.Set(x, y, pixels[i].point.Mean(), estimator.AutoCounts(pixels[i]));
+        result.film.SetErrorEstimate(x, y, pixels[i].point.error());
+      }
+      others_cancelled = shared.cancelled;
+    } else {
+      ForEachTile(tiles, threads, effect_ticks, render_tile);
+      tiles_rendered += tiles.size();
+    }
+    if (cancelled() || others_cancelled) {
       stopped = true;
       break;
     }
@@ -108,6 +133,21 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
   for (const AutoPixel& p : pixels)
     if (p.point.count() > 0) result.counts += estimator.AutoCounts(p);
   result.pixels_done = pixels_done;
+  if (options.exchange) {
+    // Pixels that no process reached before a cancel are black, as without an exchange.
+    result.pixels_done = 0;
+    for (size_t i = 0; i < size; ++i) {
+      if (pixels[i].point.count() > 0) {
+        ++result.pixels_done;
+        continue;
+      }
+      result.film.Set(static_cast<int>(i % width), static_cast<int>(i / width), Rgb(0.0f),
+                      PixelCounts{});
+    }
+    options.exchange->Finish(result);
+  } else {
+    result.tiles_per_process = {tiles_rendered};
+  }
   result.cancelled = stopped || result.pixels_done < size;
   return result;
 }

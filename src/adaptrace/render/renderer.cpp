@@ -143,7 +143,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   if (UsesPixelAuto(options.settings)) return RenderAutoPasses(scene, options);
   const int width = scene.camera().width(), height = scene.camera().height();
   RenderResult result{
-      Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}};
+      Film(width, height, TrackedEffects(options.settings)), {}, 0, 0, false, 0, {}, {}};
   const std::vector<Tile> tiles = MakeTiles(width, height, std::max(1, options.tile_size));
   const TileRenderer renderer(scene, options);
   const int threads = GrantedThreads(options.threads);
@@ -156,7 +156,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   {
     ProgressReporter progress("render", static_cast<uint64_t>(width) * height,
                               options.show_progress);
-    ForEachTile(tiles, threads, effect_ticks, [&](const Tile& tile) {
+    const auto render_tile = [&](const Tile& tile) {
       size_t pixels_done = 0;
       const RenderCounts counts = renderer.Render(tile, result.film, pixels_done);
       progress.Add(pixels_done, counts.rays.total());
@@ -164,11 +164,26 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
       std::lock_guard lock(totals_mutex);
       result.counts += counts;
       result.pixels_done += pixels_done;
-    });
+      return std::pair(counts, pixels_done);
+    };
+    if (TileExchange* exchange = options.exchange) {
+      exchange->BeginPass(tiles, &result.film, progress);
+      ForEachTileFrom(
+          tiles, [&] { return exchange->NextTile(); }, threads, effect_ticks,
+          [&](int index, const Tile& tile) {
+            const auto [counts, pixels_done] = render_tile(tile);
+            exchange->TileDone(index, &result.film, counts, pixels_done);
+          });
+      exchange->EndPass(result.counts, result.pixels_done);
+    } else {
+      ForEachTile(tiles, threads, effect_ticks, render_tile);
+      result.tiles_per_process = {tiles.size()};
+    }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.effect_seconds = tick_clock.ToSeconds(effect_ticks.combine(
       [](EffectTicks sum, const EffectTicks& thread) { return sum += thread; }));
+  if (options.exchange) options.exchange->Finish(result);
   result.cancelled = result.pixels_done < static_cast<size_t>(width) * height;
   return result;
 }

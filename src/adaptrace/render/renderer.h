@@ -10,8 +10,14 @@
 
 #include <atomic>
 #include <cstdint>
+#include <vector>
 
 namespace adaptrace {
+
+class ProgressReporter;
+struct AutoPixel;
+struct Tile;
+class TileExchange;
 
 struct RenderOptions {
   RenderSettings settings;  // how each distributed effect is sampled
@@ -22,6 +28,9 @@ struct RenderOptions {
   // When set and it turns true, the render stops within about a pixel's work per thread;
   // pixels not rendered by then are black, with zero counts.
   const std::atomic<bool>* cancel = nullptr;
+  // When set, the render is shared with other processes (distributed/): this process
+  // renders the tiles the exchange hands it, and the exchange gathers the others' tiles.
+  TileExchange* exchange = nullptr;
 };
 
 struct RenderResult {
@@ -33,7 +42,50 @@ struct RenderResult {
   size_t pixels_done = 0;  // pixels actually rendered (all of them unless cancelled)
   // Thread time inside each effect's estimator (effect_timer.h), summed over threads.
   EffectSeconds effect_seconds;
+  // Tiles rendered by each process (one entry without an exchange), over all passes.
+  std::vector<uint64_t> tiles_per_process;
   const RayCounts& rays() const { return counts.rays; }
+};
+
+// Hands a render's tiles to several processes and gathers their results on one, the root,
+// which then holds the whole film and the totals (src/adaptrace/distributed/ implements it
+// over MPI). A pass is one sweep over the tiles: one for a render, several for the `auto`
+// methods. The calls of one pass: BeginPass, then NextTile / TileDone from the render's
+// threads, then EndPass.
+class TileExchange {
+ public:
+  virtual ~TileExchange() = default;
+  // A pass over `tiles` begins. On the root the other processes' tiles go into `film`
+  // (null when their pixels travel as states instead: ShareAutoPixels) and their pixels
+  // into `progress`.
+  virtual void BeginPass(const std::vector<Tile>& tiles, Film* film,
+                         ProgressReporter& progress) = 0;
+  // The index of the next tile this process renders, or -1 when this pass has no more for
+  // it. Thread-safe; may wait for the root.
+  virtual int NextTile() = 0;
+  // This process rendered tile `index`: `pixels_done` pixels with `counts`, into `film`
+  // (null when the pixels travel otherwise: ShareAutoPixels). Thread-safe.
+  virtual void TileDone(int index, const Film* film, const RenderCounts& counts,
+                        size_t pixels_done) = 0;
+  // This process renders nothing more in this pass; returns once the pass is over. On the
+  // root, `counts` and `pixels_done` then include every process's tiles.
+  virtual void EndPass(RenderCounts& counts, size_t& pixels_done) = 0;
+  // Set when the render is to stop: this process was interrupted, or the root said so.
+  virtual const std::atomic<bool>* cancel() const = 0;
+
+  // The `auto` passes, after EndPass: every process's new states of the pixels that were
+  // `active` in the tiles it rendered reach every process, so that all take the same
+  // decisions for the next pass. Returns the indices that came from other processes.
+  struct SharedPixels {
+    std::vector<size_t> from_others;
+    bool cancelled = false;  // some process was interrupted
+  };
+  virtual SharedPixels ShareAutoPixels(std::vector<AutoPixel>& pixels,
+                                       const std::vector<uint8_t>& active) = 0;
+
+  // At the end of the render: sums the effect times and the threads over the processes,
+  // and fills result.tiles_per_process (on the root).
+  virtual void Finish(RenderResult& result) = 0;
 };
 
 RenderResult Render(const Scene& scene, const RenderOptions& options);

@@ -51,4 +51,29 @@ void ForEachTile(const std::vector<Tile>& tiles, int threads,
   TsanAcquire(&ticks);
 }
 
+// The same with the tiles handed out by `next` (an index into `tiles`, -1 when none is left):
+// `threads` lanes each take tiles until it says none is left (a TileExchange's NextTile).
+template <class Next, class Body>
+void ForEachTileFrom(const std::vector<Tile>& tiles, Next&& next, int threads,
+                     tbb::enumerable_thread_specific<EffectTicks>& ticks, Body&& body) {
+  tbb::task_arena arena(threads);
+  TsanRelease(&tiles);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, threads, 1),
+        [&](const auto& lanes) {
+          TsanAcquire(&tiles);
+          for (int lane = lanes.begin(); lane != lanes.end(); ++lane)
+            for (int i = next(); i >= 0; i = next()) {
+              SetThreadEffectTicks(&ticks.local());
+              body(i, tiles[static_cast<size_t>(i)]);
+              SetThreadEffectTicks(nullptr);
+            }
+          TsanRelease(&ticks);
+        },
+        tbb::simple_partitioner());
+  });
+  TsanAcquire(&ticks);
+}
+
 }  // namespace adaptrace
