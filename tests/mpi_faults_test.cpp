@@ -1,6 +1,6 @@
 // Faults under `mpirun` (docs/distributed.md): a killed rank ends the job with an error, no
-// hang; SIGINT to mpirun writes the root's partial image, as Ctrl-C does for one process;
-// bad input is reported once, by the root, and the job exits non-zero.
+// hang; so does a rank that falls silent; SIGINT to mpirun writes the root's partial image, as
+// Ctrl-C does for one process; bad input is reported once, by the root, and the job exits non-zero.
 
 #include <adaptrace/util/image_io.h>
 #include <gtest/gtest.h>
@@ -50,6 +50,27 @@ TEST(MpiFaults, AKilledRankEndsTheJobWithAnError) {
   EXPECT_NE(log.find("rank 2"), std::string::npos) << log;
   EXPECT_NE(log.find("signal 9"), std::string::npos) << log;
   RecordProperty("seconds_to_end_after_the_kill", std::to_string(seconds));
+}
+
+// A rank that hangs without dying (stopped: mpirun sees nothing wrong) is declared lost by
+// the root after 10 s without a heartbeat, and the job ends with that error.
+TEST(MpiFaults, ASilentRankIsDeclaredLost) {
+  MPI_TEST_PRECONDITIONS();
+  const auto folder = testing::FreshTestFolder(ADAPTRACE_TEST_OUTPUT);
+  const pid_t mpirun = testing::Spawn(LongRender(3, folder / "out.png"), folder / "mpirun.log");
+  ASSERT_GT(mpirun, 0);
+  const pid_t victim = WaitForRank(mpirun, 2);
+  ASSERT_GT(victim, 0) << testing::ReadText(folder / "mpirun.log");
+  std::this_thread::sleep_for(2s);  // into the render
+  ASSERT_EQ(kill(victim, SIGSTOP), 0);
+  double seconds = 0;
+  const int code = testing::WaitForExit(mpirun, 90s, &seconds);
+  kill(victim, SIGKILL);  // in case it outlived the job
+  const std::string log = testing::ReadText(folder / "mpirun.log");
+  ASSERT_NE(code, -1) << "the job did not end within 90 s of the stop:\n" << log;
+  EXPECT_NE(code, 0) << log;
+  EXPECT_NE(log.find("adaptrace: error: rank 0: rank 2 sent nothing for 10 s"), std::string::npos)
+      << log;
 }
 
 TEST(MpiFaults, SigintToMpirunWritesThePartialImage) {
