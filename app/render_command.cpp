@@ -52,6 +52,7 @@ struct RenderArguments {
   int tile_size = 16;
   bool quiet = false;
   bool frame = false;
+  std::string camera;  // a glTF scene's camera by name
   std::array<EffectFlags, kEffectCount> effects;
   std::optional<std::string> sampler;
   std::optional<std::string> light_sampling;
@@ -216,10 +217,14 @@ void RunRender(const RenderArguments& args) {
   SceneDescription description = [&] {
     const LoadingGuard loading;
     const StatusLine status("adaptrace: loading " + args.scene, !args.quiet);
-    return LoadSceneSource(args.scene);
+    return LoadSceneSource(args.scene, args.camera);
   }();
   if (args.width) description.image.width = *args.width;
   if (args.height) description.image.height = *args.height;
+  // A camera the glTF import placed is placed again for the image's own proportions.
+  if (description.auto_framed && (args.width || args.height))
+    FrameBounds(SceneBounds(description), description.image.width, description.image.height,
+                description.camera);
   ApplyEffectFlags(args, description.render);
   CheckImageSize(description.image.width, description.image.height,
                  args.width || args.height ? "--width/--height" : description.name);
@@ -288,6 +293,8 @@ void RunRender(const RenderArguments& args) {
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {}\n", RenderSummary(options, result));
     fmt::print(stderr, "  bounds  {}\n", FormatBounds(bounds));
+    for (const std::string& note : scene.description().import_notes)
+      fmt::print(stderr, "  import  {}\n", note);
     if (args.frame) {
       const CameraDescription& c = scene.description().camera;
       fmt::print(stderr,
@@ -316,7 +323,9 @@ Command AddRenderCommand(CLI::App& app) {
       "  adaptrace render --aa tum --heatmap heat.png      heat-aa.png, heat-combined.png, ...\n"
       "  adaptrace render --aa auto --target-error 1e-4    sample each pixel to relMSE 1e-4\n"
       "  adaptrace render mesh-scene.json --frame          camera moved to see the whole scene\n"
-      "SCENE is a scene file (see docs/scene-format.md) or builtin:NAME (adaptrace scene list).");
+      "  adaptrace render model.glb --camera Main      a glTF scene with its camera named Main\n"
+      "SCENE is a scene file (see docs/scene-format.md), a glTF 2.0 file (.gltf, .glb) or\n"
+      "builtin:NAME (adaptrace scene list).");
   render->add_option("scene", args->scene, "Scene file or builtin:NAME")->capture_default_str();
   render->add_option("-o,--output", args->png, "PNG output (8-bit sRGB); empty to skip")
       ->capture_default_str();
@@ -332,6 +341,8 @@ Command AddRenderCommand(CLI::App& app) {
                    "Memory budget, e.g. 8G (default: half of MemAvailable, or "
                    "ADAPTRACE_MEMORY_LIMIT)")
       ->type_name("SIZE");
+  render->add_option("--camera", args->camera,
+                     "A glTF scene's camera by name (default: its first camera)");
   render->add_flag("--frame", args->frame,
                    "Move the camera (same direction) so the scene's bounds fill the view");
   render->add_option("--tile-size", args->tile_size, "Tile side in pixels")

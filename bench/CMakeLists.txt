@@ -27,6 +27,10 @@ target_link_libraries(adaptrace_convergence_bench PRIVATE adaptrace_core CLI11::
 add_executable(adaptrace_sampler_bench sampler_bench.cpp)
 target_link_libraries(adaptrace_sampler_bench PRIVATE adaptrace_core benchmark::benchmark)
 
+# Texture lookups and what textures cost a render (issue 22).
+add_executable(adaptrace_texture_bench texture_bench.cpp)
+target_link_libraries(adaptrace_texture_bench PRIVATE adaptrace_core benchmark::benchmark)
+
 set_target_properties(adaptrace_bench adaptrace_quality_bench adaptrace_effects_bench
-                      adaptrace_convergence_bench adaptrace_sampler_bench PROPERTIES
+                      adaptrace_convergence_bench adaptrace_sampler_bench adaptrace_texture_bench PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

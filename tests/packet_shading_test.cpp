@@ -7,7 +7,9 @@
 #include <adaptrace/render/lights.h>
 #include <adaptrace/render/scene.h>
 #include <adaptrace/scene/builtin_scenes.h>
+#include <adaptrace/scene/gltf_materials.h>
 #include <adaptrace/scene/scene_file.h>
+#include <adaptrace/scene/texture_loading.h>
 #include <adaptrace/util/random.h>
 #include <gtest/gtest.h>
 
@@ -35,6 +37,31 @@ SceneDescription MixedScene() {
   const int glass = scene.AddMaterial(
       {.name = "glass", .diffuse = Rgb(0.0f), .transmissive = Rgb(0.9f), .ior = 1.5f});
   scene.spheres.push_back({{0.2f, 0.45f, 1.8f}, 0.45f, glass});
+  return scene;
+}
+
+// MixedScene with textures: a filtered checker on the floor and on a sphere, an image
+// texture on the back wall's colour and a glTF-style metallic-roughness material whose
+// roughness and metal vary per texel (some points mirror, some do not).
+SceneDescription TexturedScene() {
+  SceneDescription scene = MixedScene();
+  scene.textures.push_back(MakeCheckerTexture(6, Rgb(0.1f, 0.2f, 0.8f), Rgb(0.9f, 0.8f, 0.2f)));
+  std::vector<Rgb> texels;
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      texels.push_back(Rgb(float(x) / 7, float(y) / 7, float((x + y) % 2)));
+  scene.textures.push_back(MakeImageTexture(8, 8, texels, "gradient"));
+  for (Material& m : scene.materials) m.textures.diffuse = 0;  // every material checkered
+  Material metal;
+  metal.name = "textured metal";
+  metal.metallic_roughness = {
+      .used = true, .base_colour = Rgb(0.9f, 0.7f, 0.5f), .metallic = 1, .roughness = 1};
+  ApplyMetallicRoughness(metal.metallic_roughness, metal);
+  metal.textures.diffuse = 1;
+  metal.textures.metallic_roughness = 1;
+  const int textured_metal = scene.AddMaterial(metal);
+  scene.spheres.push_back({{-1.2f, 0.6f, 1.0f}, 0.6f, textured_metal});
+  scene.quads.push_back({{-3, 0, -3.5f}, {6, 0, 0}, {0, 4, 0}, textured_metal});
   return scene;
 }
 
@@ -116,7 +143,9 @@ INSTANTIATE_TEST_SUITE_P(
         PacketCase{"MixedUniform4", MixedScene, Method::kUniform, 4},
         PacketCase{"MixedUniform3", MixedScene, Method::kUniform, 3},
         PacketCase{"MixedTpm", MixedScene, Method::kTpm},
-        PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kBaseline}),
+        PacketCase{"Fig8Hard", [] { return MakeBuiltinScene("fig8"); }, Method::kBaseline},
+        PacketCase{"TexturedHard", TexturedScene, Method::kBaseline},
+        PacketCase{"TexturedUniform", TexturedScene, Method::kUniform}),
     [](const auto& info) { return info.param.name; });
 
 // The irradiance at packets of points equals the scalar closed form's bits, including

@@ -18,14 +18,16 @@ enum class GeometryKind { kSpheres, kQuads, kMesh };
 
 struct GeometryRecord {
   GeometryKind kind = GeometryKind::kSpheres;
-  std::vector<int> sphere_index;   // kSpheres: primID -> SceneDescription::spheres index
-  std::vector<Vec3> quad_normal;   // kQuads: primID -> unit normal
-  std::vector<Vec3> quad_corner;   // kQuads: primID -> corner (of a static quad)
-  std::vector<float> quad_scale;   // kQuads: primID -> largest of |edge_u| + |edge_v| per axis
-  bool moving = false;             // two time steps: hits are not put back on the surface
-  std::vector<int> quad_material;  // kQuads: primID -> material (-1 for a light)
-  std::vector<int> quad_light;     // kQuads: primID -> light index or -1
-  int mesh_index = -1;             // kMesh
+  std::vector<int> sphere_index;       // kSpheres: primID -> SceneDescription::spheres index
+  std::vector<Vec3> quad_normal;       // kQuads: primID -> unit normal
+  std::vector<Vec3> quad_corner;       // kQuads: primID -> corner (of a static quad)
+  std::vector<float> quad_scale;       // kQuads: primID -> largest of |edge_u| + |edge_v| per axis
+  bool moving = false;                 // two time steps: hits are not put back on the surface
+  std::vector<int> quad_material;      // kQuads: primID -> material (-1 for a light)
+  std::vector<int> quad_light;         // kQuads: primID -> light index or -1
+  std::vector<float> quad_uv_density;  // kQuads: primID -> 1 / sqrt(area) (uv spans [0, 1])
+  std::vector<bool> sphere_textured;   // kSpheres: primID -> whether its material is
+  int mesh_index = -1;                 // kMesh
 };
 
 void ThrowOnDeviceError(void* user, RTCError code, const char* message) {
@@ -93,6 +95,11 @@ struct Accelerator::Impl {
       throw std::runtime_error(std::string("Embree: ") + what + ": " + last_error);
   }
 
+  bool Textured(int material) const {
+    return material >= 0 && material < static_cast<int>(scene.materials.size()) &&
+           scene.materials[material].textures.Any();
+  }
+
   // Objects that move get two time steps (shutter open and close); Embree interpolates.
   static bool Moves(const Vec3& velocity) { return !(velocity == Vec3(0.0f)); }
   Vec3 OffsetAtStep(const Vec3& velocity, int step) const {
@@ -114,8 +121,10 @@ struct Accelerator::Impl {
     record.kind = GeometryKind::kSpheres;
     record.moving = moving;
     for (size_t i = 0; i < scene.spheres.size(); ++i)
-      if (Moves(scene.spheres[i].velocity) == moving)
+      if (Moves(scene.spheres[i].velocity) == moving) {
         record.sphere_index.push_back(static_cast<int>(i));
+        record.sphere_textured.push_back(Textured(scene.spheres[i].material));
+      }
     if (record.sphere_index.empty()) return;
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     const int steps = moving ? 2 : 1;
@@ -180,6 +189,8 @@ struct Accelerator::Impl {
       record.quad_scale.push_back(MaxComponent(AbsVec(quads[k].edge_u) + AbsVec(quads[k].edge_v)));
       record.quad_material.push_back(quads[k].material);
       record.quad_light.push_back(quads[k].light);
+      record.quad_uv_density.push_back(1 /
+                                       std::sqrt(Length(Cross(quads[k].edge_u, quads[k].edge_v))));
     }
     Attach(geometry, std::move(record));
   }
@@ -223,6 +234,7 @@ struct Accelerator::Impl {
     Vec3 geometric_normal, shading_normal;
     int material = 0, light = -1;
     float scale = 0;
+    float tex_u = 0, tex_v = 0, uv_density = 0;
     switch (record.kind) {
       case GeometryKind::kSpheres: {
         const Sphere& s = scene.spheres[record.sphere_index[prim_id]];
@@ -231,6 +243,11 @@ struct Accelerator::Impl {
         material = s.material;
         if (!record.moving) point = OntoSphere(point, s.center, s.radius);
         scale = s.radius;
+        if (record.sphere_textured[prim_id]) {  // longitude and latitude, +y up
+          tex_u = 0.5f + std::atan2(geometric_normal.z, -geometric_normal.x) / (2 * kPi);
+          tex_v = std::acos(std::clamp(geometric_normal.y, -1.0f, 1.0f)) / kPi;
+          uv_density = 1 / (kPi * std::sqrt(2.0f) * s.radius);
+        }
         break;
       }
       case GeometryKind::kQuads:
@@ -240,6 +257,8 @@ struct Accelerator::Impl {
         light = record.quad_light[prim_id];
         if (!record.moving) point = OntoPlane(point, record.quad_corner[prim_id], geometric_normal);
         scale = record.quad_scale[prim_id];
+        tex_u = u, tex_v = 1 - v;  // Embree's bilinear (u, v); the image upright on the quad
+        uv_density = record.quad_uv_density[prim_id];
         break;
       case GeometryKind::kMesh: {
         const TriangleMesh& mesh = scene.meshes[record.mesh_index];
@@ -257,6 +276,17 @@ struct Accelerator::Impl {
           if (length > 1e-8f) shading_normal = interpolated / length;
         }
         material = mesh.material;
+        if (!mesh.uvs.empty()) {
+          const auto& t0 = mesh.uvs[tri[0]];
+          const auto& t1 = mesh.uvs[tri[1]];
+          const auto& t2 = mesh.uvs[tri[2]];
+          tex_u = t0[0] * (1 - u - v) + t1[0] * u + t2[0] * v;
+          tex_v = t0[1] * (1 - u - v) + t1[1] * u + t2[1] * v;
+          const float uv_area =
+              std::abs((t1[0] - t0[0]) * (t2[1] - t0[1]) - (t2[0] - t0[0]) * (t1[1] - t0[1]));
+          const float area = Length(Cross(e1, e2));
+          uv_density = area > 0 ? std::sqrt(uv_area / area) : 0;
+        }
         break;
       }
     }
@@ -264,7 +294,8 @@ struct Accelerator::Impl {
     if (record.moving)
       scale = std::max(scale, MaxAbsComponent(ray.origin) + t * MaxAbsComponent(ray.direction));
     scale = std::max(scale, MaxAbsComponent(point));
-    return {t, point, geometric_normal, shading_normal, material, light, scale};
+    return {t,     point, geometric_normal, shading_normal, material, light, scale,
+            tex_u, tex_v, uv_density};
   }
 
   // The hit in three stores where built for AVX (its first eight floats, the next four, the
@@ -281,6 +312,7 @@ struct Accelerator::Impl {
                 simd::LanesOf(h.shading_normal.y, h.shading_normal.z,
                               std::bit_cast<float>(h.material), std::bit_cast<float>(h.light)));
     out->scale = h.scale;
+    out->u = h.u, out->v = h.v, out->uv_density = h.uv_density;
 #else
     *out = h;
 #endif

@@ -53,6 +53,11 @@ struct SurfaceHit {
   // coordinates, the sphere's radius, the triangle's extent): float rounding errors are
   // relative to it, so OffsetRayOrigin pushes leaving rays off by a small multiple of it.
   float scale = 0;
+  // Texture coordinates at the point (v down the image), and how many texture-coordinate
+  // units one scene unit on the surface spans there (0 where the surface has none): with the
+  // ray's footprint they choose a texture's mip level (render/textures.h).
+  float u = 0, v = 0;
+  float uv_density = 0;
 };
 
 // The closest hits of a packet of rays as lane arrays (Accelerator::IntersectPacket), with
@@ -64,6 +69,7 @@ struct HitPacket {
   Vec3Lanes point, geometric_normal, shading_normal;  // as in SurfaceHit
   alignas(32) float scale[kLanes];
   alignas(32) int material[kLanes], light[kLanes];
+  alignas(32) float u[kLanes], v[kLanes], uv_density[kLanes];
   Vec3Lanes direction;  // the rays'
   alignas(32) float time[kLanes];
   bool found[kLanes];  // whether ray i hit anything
@@ -72,10 +78,11 @@ struct HitPacket {
     t[i] = h.t, scale[i] = h.scale, material[i] = h.material, light[i] = h.light;
     point.Set(i, h.point), geometric_normal.Set(i, h.geometric_normal);
     shading_normal.Set(i, h.shading_normal);
+    u[i] = h.u, v[i] = h.v, uv_density[i] = h.uv_density;
   }
   SurfaceHit operator[](int i) const {
-    return {t[i],     point[i], geometric_normal[i], shading_normal[i], material[i],
-            light[i], scale[i]};
+    return {t[i], point[i], geometric_normal[i], shading_normal[i], material[i], light[i], scale[i],
+            u[i], v[i],     uv_density[i]};
   }
 };
 

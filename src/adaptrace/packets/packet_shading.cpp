@@ -56,9 +56,10 @@ void SurfaceLanes(const HitPacket& hits, int first, ShadingPacket& sp, Vec3Lanes
 }  // namespace
 
 bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
-                               ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const {
+                               ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface,
+                               TexturedLanes& textured) const {
   constexpr int kLanes = ShadingPacket::kLanes;
-  bool any_surface = false;
+  bool any_surface = false, any_textured = false;
   for (int i = 0; i < kLanes; ++i) {
     surface[i] = false, sp.material[i] = nullptr;
     if (i >= count) continue;
@@ -74,6 +75,7 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
     const Material& m = scene_.material(hits.material[i]);
     sp.material[i] = &m;
     colours[i] = PathsOf(m).emitted;
+    any_textured = any_textured || PathsOf(m).textured;
   }
   if (!any_surface) return false;
 #if defined(ADAPTRACE_SIMD_8)
@@ -84,6 +86,15 @@ bool Integrator::BeginSurfaces(const Ray* rays, const HitPacket& hits, int count
 #else
   for (int i = 0; i < kLanes; ++i) SurfaceLanes<float>(hits, i, sp, face_normal);
 #endif
+  if (any_textured) [[unlikely]] {  // as BeginSurface, once the lanes' frames are known
+    if (!textured) textured.emplace();
+    for (int i = 0; i < count; ++i) {
+      if (!surface[i] || !PathsOf(*sp.material[i]).textured) continue;
+      LookUpTextures(rays[i], hits[i], sp.wo[i], face_normal[i], &(*textured)[i]);
+      sp.material[i] = &(*textured)[i];
+      colours[i] = PathsOf((*textured)[i]).emitted;
+    }
+  }
   return true;
 }
 
@@ -95,7 +106,8 @@ void Integrator::ShadePacket(const Ray* rays, const HitPacket& hits, int count,
   ShadingPacket sp;
   Vec3Lanes face_normal;
   bool surface[kLanes];
-  if (BeginSurfaces(rays, hits, count, colours, sp, face_normal, surface)) {
+  TexturedLanes textured;  // lanes' own materials, made only when a lane is textured
+  if (BeginSurfaces(rays, hits, count, colours, sp, face_normal, surface, textured)) {
     Rgb direct[kLanes];
     direct_.EstimatePacket(sp, surface, count, paths, counts, direct);
     // Mirror bounces and glossy continuations go on as packets of their own (up to a
@@ -108,7 +120,7 @@ void Integrator::ShadePacket(const Ray* rays, const HitPacket& hits, int count,
       if (!surface[i]) continue;
       colours[i] += direct[i];
       const Material& m = *sp.material[i];
-      const MaterialPaths& goes = PathsOf(m);
+      const MaterialPaths goes = PathsOf(m);
       if (!goes.transmits && !goes.reflects) continue;  // AddIndirect would add nothing
       if (gather_glossy && GlossyContinues(m, state)) {
         continuing[continuing_count++] = i;

@@ -8,8 +8,10 @@
 #include <adaptrace/render/sample_streams.h>
 #include <adaptrace/render/sampling.h>
 #include <adaptrace/render/surface_setup.h>
+#include <adaptrace/render/textures.h>
 #include <adaptrace/util/effect_timer.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -32,12 +34,25 @@ Integrator::Integrator(const Scene& scene, const RenderSettings& settings)
       draws_from_paths_(settings.shadows.method != Method::kBaseline ||
                         settings.glossy.method != Method::kBaseline),
       max_depth_(scene.description().max_depth) {
-  for (const Material& m : scene.description().materials) {
-    const bool transmits = MaxComponent(m.transmissive) > 0;
-    material_paths_.push_back({transmits, !transmits && IsMirror(m),
-                               m.roughness > 0 && settings.glossy.method != Method::kBaseline,
-                               m.emission + m.diffuse * scene.description().ambient});
-  }
+  for (const Material& m : scene.description().materials) material_paths_.push_back(PathsFor(m));
+  const SceneDescription& d = scene.description();
+  texture_spread_ = 2 * std::tan(d.camera.vertical_fov_degrees * kPi / 360) /
+                    static_cast<float>(std::max(d.image.height, 1));
+}
+
+Integrator::MaterialPaths Integrator::PathsFor(const Material& m) const {
+  const bool transmits = MaxComponent(m.transmissive) > 0;
+  return {transmits, !transmits && IsMirror(m),
+          m.roughness > 0 && settings_.glossy.method != Method::kBaseline,
+          m.emission + m.diffuse * scene_.description().ambient, m.textures.Any()};
+}
+
+void Integrator::LookUpTextures(const Ray& ray, const SurfaceHit& hit, const Vec3& wo,
+                                const Vec3& face_normal, Material* textured) const {
+  const float width =
+      TextureFootprint(texture_spread_, hit.t, ray.direction, wo, face_normal, hit.uv_density);
+  TexturedMaterial(scene_.description().textures, scene_.material(hit.material), hit.u, hit.v,
+                   width, textured);
 }
 
 Rgb Integrator::Li(const Ray& ray, const PathState& state, const RandomStream& random,
@@ -67,7 +82,8 @@ Rgb Integrator::SeenLight(const Ray& ray, const SurfaceHit& hit) const {
 }
 
 bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance,
-                              ShadingPoint* sp, Vec3* face_normal) const {
+                              ShadingPoint* sp, Vec3* face_normal,
+                              std::optional<Material>* textured) const {
   if (!hit) {
     *radiance = scene_.description().background;
     return false;
@@ -90,7 +106,11 @@ bool Integrator::BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radian
   sp->material = &m;
   sp->time = ray.time;
   *face_normal = {s.face[0], s.face[1], s.face[2]};
-  *radiance = PathsOf(m).emitted;
+  if (PathsOf(m).textured) [[unlikely]] {
+    LookUpTextures(ray, *hit, sp->wo, *face_normal, &textured->emplace());
+    sp->material = &**textured;
+  }
+  *radiance = PathsOf(*sp->material).emitted;
   return true;
 }
 
@@ -99,7 +119,8 @@ Rgb Integrator::ShadeSurface(const Ray& ray, const SurfaceHit* hit, const PathSt
   Rgb radiance;
   ShadingPoint sp;
   Vec3 face_normal;
-  if (!BeginSurface(ray, hit, &radiance, &sp, &face_normal)) return radiance;
+  std::optional<Material> textured;  // the hit's own material, when its material is textured
+  if (!BeginSurface(ray, hit, &radiance, &sp, &face_normal, &textured)) return radiance;
   radiance += direct_.Estimate(sp, random, counts);
   AddIndirect(ray, *hit, sp, face_normal, state, random, counts, radiance);
   return radiance;

@@ -15,6 +15,9 @@
 #include <adaptrace/scene/render_settings.h>
 #include <adaptrace/util/random.h>
 
+#include <array>
+#include <functional>
+#include <optional>
 #include <vector>
 
 namespace adaptrace {
@@ -80,8 +83,10 @@ class Integrator {
                    const RandomStream& random, PixelCounts& counts) const;
   // What a ray sees before direct light: false with the final radiance when it escaped or
   // met a light; true with emission + ambient and the shading point for a surface.
+  // A textured material's hit gets its own material in *textured (made then), which sp
+  // points at.
   bool BeginSurface(const Ray& ray, const SurfaceHit* hit, Rgb* radiance, ShadingPoint* sp,
-                    Vec3* face_normal) const;
+                    Vec3* face_normal, std::optional<Material>* textured) const;
   // The radiance of the area light `hit` is: from its front only.
   Rgb SeenLight(const Ray& ray, const SurfaceHit& hit) const;
   // Adds reflection or refraction leaving the surface, once direct light is done.
@@ -111,8 +116,11 @@ class Integrator {
   // BeginSurface for a packet's lanes [0, count): surface[i] says which are surfaces; their
   // shading points and face normals are worked out together, as vectors. Returns whether any
   // lane is a surface.
+  // Lanes on textured materials get theirs in (*textured)[i], made when the first is met.
+  using TexturedLanes = std::optional<std::array<Material, RayPacket::kSize>>;
   bool BeginSurfaces(const Ray* rays, const HitPacket& hits, int count, Rgb* colours,
-                     ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface) const;
+                     ShadingPacket& sp, Vec3Lanes& face_normal, bool* surface,
+                     TexturedLanes& textured) const;
   // The mirror rays of a packet's lanes lanes[0, count) (MirrorReflects), traced as a packet
   // of their own; each lane's colour gains kr times what its ray sees. Reflection's lone ray
   // goes through the packet query too, so a pixel gets the same bits whether or not its
@@ -161,10 +169,20 @@ class Integrator {
     bool reflects = false;   // opaque with a mirror (or glossy) reflection: Reflection
     bool glossy = false;     // ReflectsGlossy: rough, with glossy reflection on
     Rgb emitted;             // emission + diffuse * ambient: what BeginSurface starts from
+    bool textured = false;   // its colours are looked up at each hit (render/textures.h)
   };
-  const MaterialPaths& PathsOf(const Material& m) const {
-    return material_paths_[&m - scene_.description().materials.data()];
+  MaterialPaths PathsFor(const Material& m) const;
+  // A scene material's paths, worked out once; a textured hit's own material's, now.
+  MaterialPaths PathsOf(const Material& m) const {
+    const std::vector<Material>& materials = scene_.description().materials;
+    if (std::less_equal<const Material*>()(materials.data(), &m) &&
+        std::less<const Material*>()(&m, materials.data() + materials.size())) [[likely]]
+      return material_paths_[&m - materials.data()];
+    return PathsFor(m);
   }
+  // Where a textured material's hit looks its textures up and what it sees there.
+  void LookUpTextures(const Ray& ray, const SurfaceHit& hit, const Vec3& wo,
+                      const Vec3& face_normal, Material* textured) const;
 
   const Scene& scene_;
   RenderSettings settings_;
@@ -172,6 +190,7 @@ class Integrator {
   bool draws_from_paths_;
   int max_depth_;
   std::vector<MaterialPaths> material_paths_;
+  float texture_spread_ = 0;  // a camera pixel's angle (radians): texture footprints
 };
 
 // Whether every channel of colours[0, count) is finite: ShadePacket's check before it goes

@@ -90,12 +90,13 @@ struct IndexedMesh {
 
 // The bits a vertex is compared on; -0 and +0 count as the same.
 struct VertexKey {
-  std::array<uint32_t, 6> bits{};
-  VertexKey(const aiMesh& mesh, uint32_t v, bool with_normals) {
+  std::array<uint32_t, 8> bits{};
+  VertexKey(const aiMesh& mesh, uint32_t v, bool with_normals, bool with_uvs) {
     const aiVector3D& p = mesh.mVertices[v];
     const aiVector3D n = with_normals ? mesh.mNormals[v] : aiVector3D(0, 0, 0);
-    const float values[6] = {p.x + 0.0f, p.y + 0.0f, p.z + 0.0f,
-                             n.x + 0.0f, n.y + 0.0f, n.z + 0.0f};
+    const aiVector3D t = with_uvs ? mesh.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
+    const float values[8] = {p.x + 0.0f, p.y + 0.0f, p.z + 0.0f, n.x + 0.0f,
+                             n.y + 0.0f, n.z + 0.0f, t.x + 0.0f, t.y + 0.0f};
     std::memcpy(bits.data(), values, sizeof(values));
   }
   bool operator==(const VertexKey&) const = default;
@@ -106,8 +107,11 @@ struct VertexKey {
   }
 };
 
+bool HasUvs(const aiMesh& mesh) { return mesh.HasTextureCoords(0); }
+
 IndexedMesh IndexTriangles(const std::filesystem::path& path, const aiMesh& mesh) {
   const bool with_normals = mesh.HasNormals();
+  const bool with_uvs = HasUvs(mesh);
   constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
   IndexedMesh result;
   result.triangles.reserve(mesh.mNumFaces);
@@ -119,7 +123,7 @@ IndexedMesh IndexTriangles(const std::filesystem::path& path, const aiMesh& mesh
 
   const auto unique_vertex = [&](uint32_t v) {
     if (unique_of[v] != kNone) return unique_of[v];
-    const VertexKey key(mesh, v, with_normals);
+    const VertexKey key(mesh, v, with_normals, with_uvs);
     for (size_t slot = key.Hash() & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
       const uint32_t candidate = table[slot];
       if (candidate == kNone) {
@@ -127,7 +131,7 @@ IndexedMesh IndexTriangles(const std::filesystem::path& path, const aiMesh& mesh
         result.sources.push_back(v);
         return unique_of[v];
       }
-      if (VertexKey(mesh, result.sources[candidate], with_normals) == key) {
+      if (VertexKey(mesh, result.sources[candidate], with_normals, with_uvs) == key) {
         return unique_of[v] = candidate;
       }
     }
@@ -180,7 +184,7 @@ std::vector<MeshInstance> CollectMeshInstances(const aiScene& scene, const Affin
 // Appends one placed mesh. Positions and triangles always; normals when `with_normals`.
 void AppendInstance(const std::filesystem::path& path, const aiMesh& mesh,
                     const IndexedMesh& indexed, const Affine& to_scene, bool with_normals,
-                    TriangleMesh& out) {
+                    bool with_uvs, TriangleMesh& out) {
   // A mirroring transform reverses the winding; swapping two corners keeps the winding-derived
   // (geometric) normal on the same side as the shading normals.
   const bool mirrors = to_scene.Determinant() < 0;
@@ -205,6 +209,18 @@ void AppendInstance(const std::filesystem::path& path, const aiMesh& mesh,
                                      file_value_finite ? " after the transform" : ""));
     }
     out.positions.push_back(position);
+  }
+
+  if (with_uvs) {
+    for (uint32_t v : indexed.sources) {
+      const aiVector3D& t = mesh.mTextureCoords[0][v];
+      // assimp turned glTF's v upwards (OpenGL's convention); turned back here.
+      out.uvs.push_back({t.x, 1 - t.y});
+      if (!std::isfinite(t.x) || !std::isfinite(t.y)) {
+        FailMeshFile(path, fmt::format("texture coordinate {} of {} is not finite ({}, {})", v,
+                                       AssimpMeshLabel(mesh), t.x, t.y));
+      }
+    }
   }
 
   std::vector<uint32_t> bad_normals;  // zero, non-finite or collapsed by the transform
@@ -267,15 +283,26 @@ std::string AssimpMeshLabel(const aiMesh& mesh) {
 
 TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene& scene,
                                 const Transform& transform) {
+  return FlattenAssimpScene(path, scene, transform, FlattenOptions{});
+}
+
+TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene& scene,
+                                const Transform& transform, const FlattenOptions& options) {
   TriangleMesh result;
-  const std::vector<MeshInstance> instances =
+  std::vector<MeshInstance> instances =
       CollectMeshInstances(scene, Affine::FromTransform(transform));
+  if (options.material >= 0) {
+    std::erase_if(instances, [&](const MeshInstance& instance) {
+      return static_cast<int>(scene.mMeshes[instance.mesh]->mMaterialIndex) != options.material;
+    });
+  }
   // Each mesh is indexed once, however many nodes place it.
   std::vector<IndexedMesh> indexed(scene.mNumMeshes);
   std::vector<bool> is_indexed(scene.mNumMeshes, false);
   size_t vertex_count = 0, triangle_count = 0;
   // Normals are all or nothing; a mesh without them is shaded flat by the renderer.
   bool with_normals = true;
+  bool with_uvs = options.with_uvs;
   for (const MeshInstance& instance : instances) {
     const aiMesh& mesh = *scene.mMeshes[instance.mesh];
     if (!is_indexed[instance.mesh]) {
@@ -286,8 +313,10 @@ TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene
     triangle_count += indexed[instance.mesh].triangles.size();
     if (!indexed[instance.mesh].triangles.empty()) {
       with_normals = with_normals && mesh.HasNormals();
+      with_uvs = with_uvs && HasUvs(mesh);
     }
   }
+  if (triangle_count == 0 && options.allow_empty) return result;
   if (triangle_count == 0) {
     bool any_faces = false;
     for (unsigned int i = 0; i < scene.mNumMeshes; ++i) {
@@ -307,10 +336,11 @@ TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene
   CheckMemory(estimate, path.string());
   result.positions.reserve(vertex_count);
   if (with_normals) result.normals.reserve(vertex_count);
+  if (with_uvs) result.uvs.reserve(vertex_count);
   result.triangles.reserve(triangle_count);
   for (const MeshInstance& instance : instances) {
     AppendInstance(path, *scene.mMeshes[instance.mesh], indexed[instance.mesh], instance.to_scene,
-                   with_normals, result);
+                   with_normals, with_uvs, result);
   }
   return result;
 }

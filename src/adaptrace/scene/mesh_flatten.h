@@ -20,6 +20,17 @@ namespace adaptrace {
 TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene& scene,
                                 const Transform& transform);
 
+// For a whole scene (gltf_scene.h): only the meshes of assimp material `material` (all when
+// -1), with texture coordinates (set 0, v turned back to run down the image as glTF's) when
+// every such mesh has them. `allow_empty` returns an empty mesh instead of failing.
+struct FlattenOptions {
+  int material = -1;
+  bool with_uvs = false;
+  bool allow_empty = false;
+};
+TriangleMesh FlattenAssimpScene(const std::filesystem::path& path, const aiScene& scene,
+                                const Transform& transform, const FlattenOptions& options);
+
 // "mesh \"NAME\"" or "a mesh", for messages.
 std::string AssimpMeshLabel(const aiMesh& mesh);
 

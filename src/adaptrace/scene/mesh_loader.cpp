@@ -18,6 +18,7 @@
 #include <assimp/Logger.hpp>
 #include <assimp/ProgressHandler.hpp>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <new>
 #include <set>
@@ -153,50 +154,9 @@ std::string WithoutPath(std::string message, const std::filesystem::path& path) 
 
 }  // namespace
 
-TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
-                          int material) {
-  CheckMeshFile(path);
-  DroppedDataLogger::InstallOnce();
-
-  std::string dropped_data_warning;
-  Assimp::Importer importer;
-  KeepOnlyImportersFor(importer, path);
-  const std::string status = MeshStatus(path);
-  importer.SetProgressHandler(new StatusProgress(status));  // the importer deletes it
-  // Everything but positions and normals only costs memory.
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
-                              aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
-                                  aiComponent_TEXCOORDS | aiComponent_BONEWEIGHTS |
-                                  aiComponent_ANIMATIONS | aiComponent_TEXTURES |
-                                  aiComponent_LIGHTS | aiComponent_CAMERAS | aiComponent_MATERIALS);
-
-  TriangleMesh result;
+void WithMeshFileErrors(const std::filesystem::path& path, const std::function<void()>& read) {
   try {
-    CheckMeshFormat(path);
-    const DroppedDataLogger::Capture capture(&dropped_data_warning);
-    // Validation runs first, before any other step touches the data. Points and lines survive
-    // Triangulate and are skipped below; vertices only they use are never copied.
-    // The other steps run once the faces are checked (CheckFacesAndRepairPrimitiveTypes).
-    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
-    if (scene != nullptr) {
-      CheckFacesAndRepairPrimitiveTypes(path, *scene);
-      scene = importer.ApplyPostProcessing(aiProcess_RemoveComponent | aiProcess_Triangulate);
-    }
-    if (scene == nullptr) {
-      const std::string reason = WithoutPath(importer.GetErrorString(), path);
-      // How validation words a file without faces (e.g. only "v" lines) or without meshes.
-      if (reason.find("contains no faces") != std::string::npos ||
-          reason.find("mNumMeshes is 0") != std::string::npos) {
-        FailMeshFile(path, fmt::format("contains no triangles ({})", reason));
-      }
-      FailMeshFile(path, fmt::format("assimp cannot read it: {}", reason));
-    }
-    if (!dropped_data_warning.empty()) {
-      FailMeshFile(path, fmt::format("malformed mesh: {}", dropped_data_warning));
-    }
-
-    ShowStatus(status + ": triangles");
-    result = FlattenAssimpScene(path, *scene, transform);
+    read();
   } catch (const MeshFileError&) {
     throw;
   } catch (const InputError& error) {  // the memory budget's refusal
@@ -206,6 +166,58 @@ TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& tr
   } catch (const std::exception& e) {
     FailMeshFile(path, fmt::format("assimp cannot read it: {}", WithoutPath(e.what(), path)));
   }
+}
+
+const aiScene& ReadMeshScene(const std::filesystem::path& path, Assimp::Importer& importer,
+                             bool whole_scene) {
+  CheckMeshFile(path);
+  DroppedDataLogger::InstallOnce();
+  KeepOnlyImportersFor(importer, path);
+  const std::string status = MeshStatus(path);
+  importer.SetProgressHandler(new StatusProgress(status));  // the importer deletes it
+  // For triangles alone everything but positions and normals only costs memory.
+  unsigned int removed = aiComponent_TANGENTS_AND_BITANGENTS | aiComponent_COLORS |
+                         aiComponent_BONEWEIGHTS | aiComponent_ANIMATIONS;
+  if (!whole_scene) {
+    removed |= aiComponent_TEXCOORDS | aiComponent_TEXTURES | aiComponent_LIGHTS |
+               aiComponent_CAMERAS | aiComponent_MATERIALS;
+  }
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, static_cast<int>(removed));
+
+  std::string dropped_data_warning;
+  CheckMeshFormat(path);
+  const DroppedDataLogger::Capture capture(&dropped_data_warning);
+  // Validation runs first, before any other step touches the data. Points and lines survive
+  // Triangulate and are skipped by the flattening; vertices only they use are never copied.
+  // The other steps run once the faces are checked (CheckFacesAndRepairPrimitiveTypes).
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
+  if (scene != nullptr) {
+    CheckFacesAndRepairPrimitiveTypes(path, *scene);
+    scene = importer.ApplyPostProcessing(aiProcess_RemoveComponent | aiProcess_Triangulate);
+  }
+  if (scene == nullptr) {
+    const std::string reason = WithoutPath(importer.GetErrorString(), path);
+    // How validation words a file without faces (e.g. only "v" lines) or without meshes.
+    if (reason.find("contains no faces") != std::string::npos ||
+        reason.find("mNumMeshes is 0") != std::string::npos) {
+      FailMeshFile(path, fmt::format("contains no triangles ({})", reason));
+    }
+    FailMeshFile(path, fmt::format("assimp cannot read it: {}", reason));
+  }
+  if (!dropped_data_warning.empty()) {
+    FailMeshFile(path, fmt::format("malformed mesh: {}", dropped_data_warning));
+  }
+  ShowStatus(status + ": triangles");
+  return *scene;
+}
+
+TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
+                          int material) {
+  TriangleMesh result;
+  Assimp::Importer importer;
+  WithMeshFileErrors(path, [&] {
+    result = FlattenAssimpScene(path, ReadMeshScene(path, importer, false), transform);
+  });
   result.source = path.string();
   result.material = material;
   return result;

@@ -9,6 +9,12 @@
 #include <adaptrace/scene/scene_description.h>
 
 #include <filesystem>
+#include <functional>
+
+struct aiScene;
+namespace Assimp {
+class Importer;
+}
 
 namespace adaptrace {
 
@@ -19,5 +25,14 @@ namespace adaptrace {
 // in memory. `material` is copied into the result.
 TriangleMesh LoadMeshFile(const std::filesystem::path& path, const Transform& transform,
                           int material);
+
+// The parts LoadMeshFile is made of, for readers of whole scenes (gltf_scene.h):
+// The file read by `importer` through every input guard; with `whole_scene` its materials,
+// textures, texture coordinates, cameras and lights are kept. Throws MeshFileError.
+const aiScene& ReadMeshScene(const std::filesystem::path& path, Assimp::Importer& importer,
+                             bool whole_scene);
+// Runs `read`, turning assimp's exceptions, the memory budget's refusal and running out of
+// memory into MeshFileErrors naming `path`.
+void WithMeshFileErrors(const std::filesystem::path& path, const std::function<void()>& read);
 
 }  // namespace adaptrace

@@ -4,6 +4,7 @@
 // Every struct compares member by member (floats with ==, so -0 equals 0).
 
 #include <adaptrace/scene/render_settings.h>
+#include <adaptrace/scene/texture_data.h>
 #include <adaptrace/util/vecmath.h>
 
 #include <array>
@@ -26,6 +27,9 @@ struct Material {
   float roughness = 0;     // 0 = perfect mirror; > 0 blurs reflections (glossy)
   Rgb transmissive{0.0f};  // dielectric transmittance (refraction)
   float ior = 1.5f;
+  // Textures multiplying the colours above, and glTF's parameters (scene/texture_data.h).
+  MaterialTextures textures{};
+  MetallicRoughness metallic_roughness{};
   bool operator==(const Material&) const = default;
 };
 
@@ -66,6 +70,8 @@ struct TriangleMesh {
   // the normals above are the result (smooth_normals.h).
   bool smooth = false;
   float crease_angle_degrees = 60;
+  // Texture coordinates: empty, or one (u, v) per position; v runs down the image (glTF's).
+  std::vector<std::array<float, 2>> uvs{};
   bool operator==(const TriangleMesh&) const = default;
 };
 
@@ -119,6 +125,11 @@ struct SceneDescription {
   std::vector<TriangleMesh> meshes;
   std::vector<PointLight> point_lights;
   std::vector<QuadLight> quad_lights;
+  std::vector<Texture> textures;  // Material::textures index these
+  // What importing a file (glTF) decided for the user: "no camera: framed automatically",
+  // lights skipped... The CLI prints them after the render's summary.
+  std::vector<std::string> import_notes;
+  bool auto_framed = false;  // the camera was placed by FrameBounds, not taken from a file
   bool operator==(const SceneDescription&) const = default;
 
   size_t TriangleCount() const;

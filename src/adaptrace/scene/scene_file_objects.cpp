@@ -1,3 +1,4 @@
+#include <adaptrace/scene/gltf_scene.h>
 #include <adaptrace/scene/mesh_loader.h>
 #include <adaptrace/scene/scene_file_reader.h>
 #include <adaptrace/scene/smooth_normals.h>
@@ -364,6 +365,45 @@ void ReadMesh(const LocatedValue& value, SceneReader& reader) {
   reader.scene().meshes.push_back(std::move(mesh));
 }
 
+// {"type": "gltf", "file": ..., "transform": ..., "camera": true or "NAME", "lights": true}:
+// a glTF file's meshes with their materials and textures, and its camera and lights if asked.
+void ReadGltf(const LocatedValue& value, SceneReader& reader) {
+  const CheckedObject object(value, "gltf object",
+                             {"type", "file", "transform", "camera", "lights"});
+  const LocatedValue& file = object.Required("file");
+  const std::string& relative = ExpectString(file, "\"file\"");
+  if (relative.empty()) file.Fail("\"file\" must not be empty");
+  const std::filesystem::path path = reader.base_dir() / relative;
+  if (!IsGltfPath(path))
+    file.Fail(fmt::format("{} is not a glTF file (.gltf or .glb)", Quoted(relative)));
+  GltfImportOptions options;
+  if (const LocatedValue* transform = object.Optional("transform"))
+    options.transform = ReadTransform(*transform, "\"transform\"");
+  const LocatedValue* camera = object.Optional("camera");
+  if (camera && camera->is_string()) {
+    options.camera = true;
+    options.camera_name = ExpectString(*camera, "\"camera\"");
+  } else if (camera) {
+    if (!camera->is_boolean())
+      camera->Fail("\"camera\" must be true, false or the name of one of the file's cameras, got " +
+                   DescribeShape(*camera));
+    options.camera = ExpectBoolean(*camera, "\"camera\"");
+  }
+  if (const LocatedValue* lights = object.Optional("lights"))
+    options.lights = ExpectBoolean(*lights, "\"lights\"");
+  GltfImportResult result;
+  try {
+    result = ImportGltf(path, options, reader.scene());
+  } catch (const MeshFileError& error) {
+    file.Fail(fmt::format("cannot load glTF scene {}: {}", Quoted(relative), error.problem()));
+  } catch (const InputError& error) {  // a camera asked for by name that is not there
+    (camera ? *camera : file).Fail(error.what());
+  }
+  if (options.camera && !result.camera_found)
+    (camera ? *camera : file).Fail(fmt::format("{} has no usable camera", Quoted(relative)));
+  for (std::string& note : result.notes) reader.scene().import_notes.push_back(std::move(note));
+}
+
 }  // namespace
 
 void ReadLights(const LocatedValue& value, SceneReader& reader) {
@@ -372,10 +412,13 @@ void ReadLights(const LocatedValue& value, SceneReader& reader) {
 }
 
 void ReadObjects(const LocatedValue& value, SceneReader& reader) {
-  ReadTypedArray(
-      value, "objects", "object",
-      {{"sphere", ReadSphere}, {"quad", ReadQuad}, {"triangle", ReadTriangle}, {"mesh", ReadMesh}},
-      reader);
+  ReadTypedArray(value, "objects", "object",
+                 {{"sphere", ReadSphere},
+                  {"quad", ReadQuad},
+                  {"triangle", ReadTriangle},
+                  {"mesh", ReadMesh},
+                  {"gltf", ReadGltf}},
+                 reader);
 }
 
 }  // namespace adaptrace::scene_file

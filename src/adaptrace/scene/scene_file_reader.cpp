@@ -1,5 +1,6 @@
 #include <adaptrace/scene/scene_file.h>
 #include <adaptrace/scene/scene_file_reader.h>
+#include <adaptrace/scene/texture_json.h>
 #include <fmt/format.h>
 
 #include <initializer_list>
@@ -111,11 +112,16 @@ void ReadMaterials(const LocatedValue& value, SceneReader& reader) {
                                 "roughness", "transmissive", "ior"});
     Material material;
     material.name = member.key;
-    ReadOptional(object, "diffuse", material.diffuse, ReadColour);
-    ReadOptional(object, "specular", material.specular, ReadColour);
+    // Colours that may be textures (texture_json.h).
+    const auto colour = [&](std::string_view key, Rgb& target, int& texture) {
+      if (const LocatedValue* v = object.Optional(key))
+        target = ReadColourOrTexture(*v, Quoted(key), reader, &texture);
+    };
+    colour("diffuse", material.diffuse, material.textures.diffuse);
+    colour("specular", material.specular, material.textures.specular);
     ReadOptional(object, "shininess", material.shininess, ReadNonNegativeFloat);
-    ReadOptional(object, "reflective", material.reflective, ReadColour);
-    ReadOptional(object, "emission", material.emission, ReadColour);
+    colour("reflective", material.reflective, material.textures.reflective);
+    colour("emission", material.emission, material.textures.emission);
     if (const LocatedValue* roughness = object.Optional("roughness")) {
       material.roughness = ReadFloat(*roughness, "\"roughness\"");
       if (!(material.roughness >= 0 && material.roughness <= 1)) {

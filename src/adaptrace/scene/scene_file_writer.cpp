@@ -143,6 +143,10 @@ std::string SceneToJson(const SceneDescription& scene) {
   OrderedJson materials = OrderedJson::object();
   for (size_t i = 0; i < scene.materials.size(); ++i) {
     const Material& m = scene.materials[i];
+    // Textures and glTF's parameters have no JSON form yet: refuse rather than lose them.
+    if (m.textures.Any())
+      throw std::invalid_argument(fmt::format(
+          "SceneToJson: material \"{}\" is textured, which a scene file cannot hold yet", m.name));
     materials[material_names[i]] = {
         {"diffuse", Vec3Json(m.diffuse)},           {"specular", Vec3Json(m.specular)},
         {"shininess", FloatJson(m.shininess)},      {"reflective", Vec3Json(m.reflective)},
