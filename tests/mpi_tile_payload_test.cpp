@@ -44,7 +44,10 @@ TEST(MpiTilePayload, PixelsAndCountsComeBackTheSame) {
     const std::vector<char> message =
         PackTile(3, static_cast<int>(t), tile, &source, counts, 42 + t);
     const size_t pixels = static_cast<size_t>(tile.x1 - tile.x0) * (tile.y1 - tile.y0);
-    EXPECT_EQ(message.size(), sizeof(ResultHeader) + pixels * (12 + 16 + 2 * 16));
+    // Colour, rays by kind and the two tracked effects' counts per pixel.
+    EXPECT_EQ(message.size(),
+              sizeof(ResultHeader) +
+                  pixels * (sizeof(Rgb) + 16 + 2 * sizeof(BasicEffectCounts<uint32_t>)));
     const ResultHeader header = UnpackTile(message, tiles, &target);
     EXPECT_EQ(header.pass, 3);
     EXPECT_EQ(header.tile, static_cast<int>(t));
