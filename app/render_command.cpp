@@ -17,6 +17,7 @@
 #include <fmt/ranges.h>
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -59,6 +60,7 @@ struct RenderArguments {
   std::optional<std::string> light_sampling;
   std::optional<std::string> glossy_mis;
   std::optional<float> target_error;
+  std::optional<double> time_budget;
 };
 
 void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
@@ -120,6 +122,13 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                                "(default {:g}); overrides the scene's render.target_error",
                                kDefaultTargetError))
       ->type_name("RELMSE");
+  render
+      ->add_option("--time-budget", args.time_budget,
+                   "auto pixel methods: render in progressive passes until this many seconds "
+                   "are up (a pass starts only if it is predicted to fit); without "
+                   "--target-error the passes go on until the time or every pixel's maximum "
+                   "is reached. The image is always the last finished pass's")
+      ->type_name("SECONDS");
   for (Effect e : kAllEffects) {
     EffectFlags& flags = args.effects[static_cast<int>(e)];
     const EffectFlagNames names = kFlagNames[static_cast<int>(e)];
@@ -158,6 +167,24 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
 }
 
 void Warn(const std::string& message) { fmt::print(stderr, "adaptrace: warning: {}\n", message); }
+
+// --time-budget stops the auto pixel passes: it needs one, a finite number of seconds > 0,
+// and one process (ranks would disagree on when the time is up). Without --target-error the
+// passes sample on until the time (or the maximum) is reached.
+void CheckTimeBudget(double budget, const RenderArguments& args, RenderSettings& settings) {
+  const std::string where = fmt::format("--time-budget {}", budget);
+  if (!(budget > 0) || !std::isfinite(budget))
+    throw InputError(where + ": the time budget must be a finite number of seconds > 0");
+  if (!UsesPixelAuto(settings))
+    throw InputError(where +
+                     ": a time budget stops the passes of --aa, --motion or --dof auto; use "
+                     "one of them (e.g. --aa auto)");
+  if (distributed::Processes() > 1)
+    throw InputError(where +
+                     ": not available under MPI yet (the processes would disagree on "
+                     "when the time is up)");
+  if (!args.target_error) settings.target_error = kUnreachableTargetError;
+}
 
 // Warnings about settings that run but waste the time they take.
 void WarnAboutSettings(const RenderArguments& args, const SceneDescription& description) {
@@ -228,6 +255,7 @@ void RunRender(const RenderArguments& args) {
     FrameBounds(SceneBounds(description), description.image.width, description.image.height,
                 description.camera);
   ApplyEffectFlags(args, description.render);
+  if (args.time_budget) CheckTimeBudget(*args.time_budget, args, description.render);
   CheckImageSize(description.image.width, description.image.height,
                  args.width || args.height ? "--width/--height" : description.name);
   CheckMemory(
@@ -276,6 +304,7 @@ void RunRender(const RenderArguments& args) {
   options.show_progress = !args.quiet;
   options.cancel = exchange ? exchange->cancel() : &interrupted;
   options.exchange = exchange.get();
+  if (args.time_budget) options.time_budget_s = *args.time_budget;
   const RenderResult result = Render(scene, options);
   if (!distributed::IsRoot()) return;  // the root has the image
 

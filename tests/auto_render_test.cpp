@@ -354,3 +354,50 @@ TEST(AutoRender, KeepsTheFeatureOfTheHardCases) {
 
 }  // namespace
 }  // namespace adaptrace
+
+namespace adaptrace {
+namespace {
+
+// --time-budget stops the passes: a budget shorter than the first pass leaves the forced
+// minimum everywhere, a generous one with a target gives the target's image; bad budgets and
+// budgets without a pixel auto method are refused.
+TEST(AutoTimeBudget, StopsThePassesAndIsValidated) {
+  const Scene scene(Small("fig3", 32, 24));
+  RenderOptions options;
+  options.settings = scene.description().render;
+  options.settings.aa = {Method::kAuto, 256};
+  options.settings.target_error = kUnreachableTargetError;
+  options.threads = 2;
+  options.time_budget_s = 1e-6;  // less than any pass takes
+  const RenderResult first = Render(scene, options);
+  EXPECT_EQ(first.rays().camera, 32u * 24u * 16u);
+  EXPECT_FALSE(first.cancelled);
+  options.settings.target_error = 1e-3f;
+  options.time_budget_s = 1e6;
+  const RenderResult generous = Render(scene, options);
+  options.time_budget_s = 0;
+  const RenderResult unlimited = Render(scene, options);
+  EXPECT_TRUE(testing::SameBits(generous.film, unlimited.film));
+
+  const auto folder = testing::FreshFolder("time_budget_cli");
+  const auto negative = testing::RunCli(
+      "render builtin:default --width 8 --height 6 --aa auto --time-budget -1 -q -o ''", folder);
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_NE(negative.err.find("--time-budget -1: the time budget must be"), std::string::npos)
+      << negative.err;
+  const auto no_auto = testing::RunCli(
+      "render builtin:default --width 8 --height 6 --time-budget 2 -q -o ''", folder);
+  EXPECT_NE(no_auto.exit_code, 0);
+  EXPECT_NE(no_auto.err.find("--aa, --motion or --dof auto"), std::string::npos) << no_auto.err;
+  const auto ok = testing::RunCli(
+      "render builtin:default --width 16 --height 12 --aa auto --time-budget 0.5 -q -o '' "
+      "--stats '" +
+          (folder / "stats.json").string() + "'",
+      folder);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(testing::ReadText(folder / "stats.json").find("\"time_budget_s\": 0.5"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace adaptrace

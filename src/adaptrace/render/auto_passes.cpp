@@ -64,9 +64,19 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
   std::atomic<size_t> pixels_done{0};
   bool stopped = false;
   uint64_t tiles_rendered = 0;
+  double last_pass_seconds = 0, last_pass_samples = 0;
   for (int count = schedule.first(), pass = 0;; count = schedule.Next(count), ++pass) {
     size_t work = 0;
     for (uint8_t a : active) work += a;
+    // The samples this pass draws: the first count, then as many again (doubling).
+    const double pass_samples = static_cast<double>(work) * (pass == 0 ? count : count / 2);
+    const auto pass_start = std::chrono::steady_clock::now();
+    if (pass > 0 && options.time_budget_s > 0 && !options.exchange) {
+      const double elapsed = std::chrono::duration<double>(pass_start - start).count();
+      const double predicted =
+          last_pass_samples > 0 ? last_pass_seconds * pass_samples / last_pass_samples : 0;
+      if (elapsed + predicted > options.time_budget_s) break;
+    }
     ProgressReporter progress(
         pass == 0 ? std::string("render") : fmt::format("pass {} ({} samples)", pass, count), work,
         options.show_progress);
@@ -117,6 +127,9 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
       stopped = true;
       break;
     }
+    last_pass_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count();
+    last_pass_samples = pass_samples;
     if (count >= schedule.max()) break;
     const std::vector<uint8_t> dilated =
         DilateOverNeighbours(width, height, Asks(pixels, moving, width, height, count, settings));

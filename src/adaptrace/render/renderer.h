@@ -31,6 +31,11 @@ struct RenderOptions {
   // When set, the render is shared with other processes (distributed/): this process
   // renders the tiles the exchange hands it, and the exchange gathers the others' tiles.
   TileExchange* exchange = nullptr;
+  // --time-budget: seconds the auto passes may take (0: no limit). A pass starts only when
+  // the time so far plus its predicted time (the last pass's time per sample times its
+  // samples) fits; the first pass always runs. Ignored with an exchange (the processes
+  // would disagree on when to stop).
+  double time_budget_s = 0;
 };
 
 struct RenderResult {

@@ -66,7 +66,10 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
       {"sampler", SamplerName(options.settings.sampler)},
       {"light_sampling", LightSamplingName(options.settings.light_sampling)},
       {"glossy_mis", options.settings.glossy_mis},
-      {"target_error", std::stod(fmt::format("{}", options.settings.target_error))}};
+      {"target_error", std::stod(fmt::format("{}", options.settings.target_error))},
+      // --time-budget (seconds), null without one.
+      {"time_budget_s", options.time_budget_s > 0 ? nlohmann::json(options.time_budget_s)
+                                                  : nlohmann::json(nullptr)}};
   for (Effect e : kAllEffects)
     stats["effects"][std::string(EffectName(e))] =
         EffectJson(e, options.settings[e], result.counts.effect(e), result);

@@ -53,6 +53,9 @@ enum class LightSampling : uint8_t { kArea, kSolidAngle };
 // The default --target-error: the default scene at 320x240 shows no visible noise there
 // (docs/benchmarks.md, "auto").
 inline constexpr float kDefaultTargetError = 2e-4f;
+// The target a --time-budget without --target-error samples to: none a pixel reaches, so the
+// time (or the maximum) decides.
+inline constexpr float kUnreachableTargetError = 1e-12f;
 
 struct RenderSettings {
   EffectSettings aa{Method::kBaseline, 256, 0.05f};
