@@ -155,19 +155,6 @@ TEST(NestedAuto, StatsCarryEachEffectsEstimate) {
 namespace adaptrace {
 namespace {
 
-// How much of a feature a render keeps: the least-squares amplitude of (reference -
-// featureless) in (render - featureless) (1 = all of it).
-double FeatureKept(const Film& render, const Film& reference, const Film& featureless) {
-  double along = 0, norm = 0;
-  for (int y = 0; y < render.height(); ++y)
-    for (int x = 0; x < render.width(); ++x) {
-      const Rgb f = reference.colour(x, y) - featureless.colour(x, y);
-      const Rgb g = render.colour(x, y) - featureless.colour(x, y);
-      along += Dot(f, g), norm += Dot(f, f);
-    }
-  return along / norm;
-}
-
 // The nested hard cases: thin wires under an area light (shadows), a small bright light in
 // a rough floor's lobe (glossy). Auto keeps the feature; the paper's method, beside it, is
 // printed.
@@ -182,8 +169,8 @@ TEST(NestedAuto, KeepsTheFeatureOfTheHardCases) {
     const RenderResult featureless = RenderEffect(twin, effect, Method::kUniform, 1024);
     const RenderResult paper = RenderEffect(scene, effect, with.render[effect].method, 256);
     const RenderResult automatic = RenderEffect(scene, effect, Method::kAuto, 256);
-    const double kept = FeatureKept(automatic.film, reference.film, featureless.film);
-    const double paper_kept = FeatureKept(paper.film, reference.film, featureless.film);
+    const double kept = testing::FeatureKept(automatic.film, reference.film, featureless.film);
+    const double paper_kept = testing::FeatureKept(paper.film, reference.film, featureless.film);
     std::printf("%s: auto keeps %.4f of the feature (%llu rays), %s %.4f (%llu)\n", name, kept,
                 static_cast<unsigned long long>(automatic.counts.effect(effect).rays),
                 std::string(MethodName(effect, with.render[effect].method)).c_str(), paper_kept,

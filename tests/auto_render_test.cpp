@@ -309,19 +309,6 @@ TEST(AutoSettings, TargetErrorRoundTripsThroughSceneFiles) {
 namespace adaptrace {
 namespace {
 
-// How much of a feature a render keeps: the least-squares amplitude of (reference -
-// featureless) in (render - featureless), over all pixels and channels (1 = all of it).
-double FeatureKept(const Film& render, const Film& reference, const Film& featureless) {
-  double along = 0, norm = 0;
-  for (int y = 0; y < render.height(); ++y)
-    for (int x = 0; x < render.width(); ++x) {
-      const Rgb f = reference.colour(x, y) - featureless.colour(x, y);
-      const Rgb g = render.colour(x, y) - featureless.colour(x, y);
-      along += Dot(f, g), norm += Dot(f, f);
-    }
-  return along / norm;
-}
-
 // On the hard cases of the pixel domain (sub-pixel grating: aa; a small fast ball: motion),
 // auto keeps the feature where the paper's method loses part of it.
 TEST(AutoRender, KeepsTheFeatureOfTheHardCases) {
@@ -341,8 +328,8 @@ TEST(AutoRender, KeepsTheFeatureOfTheHardCases) {
     const RenderResult paper = Render(scene, options);
     options.settings[effect] = {Method::kAuto, 256};
     const RenderResult automatic = Render(scene, options);
-    const double kept = FeatureKept(automatic.film, reference.film, featureless.film);
-    const double paper_kept = FeatureKept(paper.film, reference.film, featureless.film);
+    const double kept = testing::FeatureKept(automatic.film, reference.film, featureless.film);
+    const double paper_kept = testing::FeatureKept(paper.film, reference.film, featureless.film);
     std::printf("%s: auto keeps %.4f of the feature (%llu camera rays), %s %.4f (%llu)\n", name,
                 kept, static_cast<unsigned long long>(automatic.rays().camera),
                 std::string(MethodName(effect, with.render[effect].method)).c_str(), paper_kept,

@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <string>
 #include <thread>
 
 #include "test_support.h"
@@ -36,11 +38,23 @@ inline void AllowMpirunAsRoot() {
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
 }
 
+// Open MPI's runtime leaks at MPI_Finalize, partly from plugins it has unloaded by then (no
+// module name left for a suppression in tools/lsan.supp): the processes under mpirun run
+// without LeakSanitizer. The same code is leak-checked in the one-process tests.
+inline void WithoutLeakCheckUnderMpirun() {
+  const char* current = std::getenv("ASAN_OPTIONS");
+  std::string options = current ? current : "";
+  if (options.find("detect_leaks=0") != std::string::npos) return;
+  options += options.empty() ? "detect_leaks=0" : ":detect_leaks=0";
+  setenv("ASAN_OPTIONS", options.c_str(), 1);
+}
+
 #ifdef ADAPTRACE_HAS_MPI
 #define MPI_TEST_PRECONDITIONS()                                             \
   do {                                                                       \
     if (::adaptrace::testing::Mpirun().empty()) GTEST_SKIP() << "no mpirun"; \
     ::adaptrace::testing::AllowMpirunAsRoot();                               \
+    ::adaptrace::testing::WithoutLeakCheckUnderMpirun();                     \
   } while (0)
 #else
 #define MPI_TEST_PRECONDITIONS() GTEST_SKIP() << "built without MPI (-DADAPTRACE_MPI)"

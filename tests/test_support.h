@@ -298,6 +298,19 @@ inline bool SameBits(const Film& a, const Film& b) {
   return true;
 }
 
+// How much of a feature a render keeps: the least-squares amplitude of (reference -
+// featureless) in (render - featureless), over all pixels and channels (1 = all of it).
+inline double FeatureKept(const Film& render, const Film& reference, const Film& featureless) {
+  double along = 0, norm = 0;
+  for (int y = 0; y < render.height(); ++y)
+    for (int x = 0; x < render.width(); ++x) {
+      const Rgb f = reference.colour(x, y) - featureless.colour(x, y);
+      const Rgb g = render.colour(x, y) - featureless.colour(x, y);
+      along += Dot(f, g), norm += Dot(f, f);
+    }
+  return along / norm;
+}
+
 inline void ExpectSameCounts(const PixelCounts& a, const PixelCounts& b,
                              const std::string& where = "") {
   EXPECT_EQ(a.rays.camera, b.rays.camera) << where;
