@@ -182,3 +182,36 @@ TEST(NestedAuto, KeepsTheFeatureOfTheHardCases) {
 
 }  // namespace
 }  // namespace adaptrace
+
+namespace adaptrace {
+namespace {
+
+// builtin:lights (a triangle light, a spot, a directional light and an environment): shadows
+// auto goes through the triangle light's certificates and stopping, and converges to the
+// uniform reference.
+TEST(ShadowsAuto, TriangleLightsConvergeToTheUniformReference) {
+  SceneDescription d = MakeBuiltinScene("lights");
+  d.image = {40, 30};
+  ASSERT_FALSE(d.triangle_lights.empty());
+  const Scene scene(d);
+  RenderOptions options;
+  options.settings = d.render;
+  options.settings.shadows = {Method::kUniform, 1024};
+  options.threads = 2;
+  options.seed = 5;
+  const RenderResult reference = Render(scene, options);
+  options.settings.shadows = {Method::kAuto, 1024};
+  options.settings.target_error = 1e-5f;
+  const RenderResult automatic = Render(scene, options);
+  double sum_auto = 0, sum_reference = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x)
+      sum_auto += MaxComponent(automatic.film.colour(x, y)),
+          sum_reference += MaxComponent(reference.film.colour(x, y));
+  EXPECT_NEAR(sum_auto, sum_reference, 0.005 * sum_reference);
+  EXPECT_LT(RelativeMse(automatic.film.ToImage(), reference.film.ToImage()), 1e-4);
+  EXPECT_LT(automatic.rays().shadow, reference.rays().shadow);
+}
+
+}  // namespace
+}  // namespace adaptrace
