@@ -56,9 +56,7 @@ struct RenderArguments {
   bool frame = false;
   std::string camera;  // a glTF scene's camera by name
   std::array<EffectFlags, kEffectCount> effects;
-  std::optional<std::string> sampler;
-  std::optional<std::string> light_sampling;
-  std::optional<std::string> glossy_mis;
+  SamplingFlags sampling;  // --sampler, --light-sampling, --glossy-mis (common_options.h)
   std::optional<float> target_error;
   std::optional<double> time_budget;
 };
@@ -73,9 +71,7 @@ void ApplyEffectFlags(const RenderArguments& args, RenderSettings& settings) {
     if (flags.sqm_depth) s.sqm_depth = *flags.sqm_depth;
     if (flags.sqm_reuse) s.sqm_reuse = *flags.sqm_reuse;
   }
-  if (args.sampler) settings.sampler = *ParseSampler(*args.sampler);  // CLI11 checked the name
-  if (args.light_sampling) settings.light_sampling = *ParseLightSampling(*args.light_sampling);
-  if (args.glossy_mis) settings.glossy_mis = *args.glossy_mis == "on";
+  ApplySamplingFlags(args.sampling, settings);
   if (args.target_error) {
     ValidateTargetError(*args.target_error, fmt::format("--target-error {}", *args.target_error));
     settings.target_error = *args.target_error;
@@ -96,7 +92,7 @@ constexpr EffectFlagNames kFlagNames[kEffectCount] = {{"--aa", "--aa"},
 
 void AddEffectOptions(CLI::App* render, RenderArguments& args) {
   render
-      ->add_option("--sampler", args.sampler,
+      ->add_option("--sampler", args.sampling.sampler,
                    "Where every domain's samples come from: independent (a hash per sample), "
                    "stratified (jittered strata, progressive: a jittered 2^j x 2^j grid in "
                    "each prefix of 4^j) or sobol (Owen-scrambled Sobol: every elementary "
@@ -104,14 +100,14 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
                    "render.sampler")
       ->check(CLI::IsMember({"independent", "stratified", "sobol"}));
   render
-      ->add_option("--light-sampling", args.light_sampling,
+      ->add_option("--light-sampling", args.sampling.light_sampling,
                    "Where shadow rays aim on a quad light: area (uniform over its area) or "
                    "solid-angle (uniform over the solid angle of its part above the point's "
                    "horizon: exactly N rays, less noise near it and in highlights); overrides the "
                    "scene's render.light_sampling")
       ->check(CLI::IsMember({"area", "solid-angle"}));
   render
-      ->add_option("--glossy-mis", args.glossy_mis,
+      ->add_option("--glossy-mis", args.sampling.glossy_mis,
                    "on: glossy points sample the lights too, combined with their lobe by "
                    "multiple importance sampling (half the rays each); off: the lobe alone; "
                    "overrides the scene's render.glossy_mis")
