@@ -62,6 +62,17 @@ void AddSamplingOptions(CLI::App* command, SamplingFlags& flags) {
                    "on: glossy points sample the lights too (MIS); off: the lobe alone (as "
                    "render --glossy-mis); overrides the scene's render.glossy_mis")
       ->check(CLI::IsMember({"on", "off"}));
+  AddTargetScopeOption(command, flags);
+}
+
+void AddTargetScopeOption(CLI::App* command, SamplingFlags& flags) {
+  command
+      ->add_option("--target-scope", flags.target_scope,
+                   "What --target-error bounds for the auto methods: image (default; the "
+                   "image's relMSE, the mean over its pixels: rays go where they lower it "
+                   "most) or pixel (every pixel's own estimate; the image then ends below the "
+                   "target); overrides the scene's render.target_scope")
+      ->check(CLI::IsMember({"image", "pixel"}));
 }
 
 void ApplySamplingFlags(const SamplingFlags& flags, RenderSettings& settings) {
@@ -69,6 +80,7 @@ void ApplySamplingFlags(const SamplingFlags& flags, RenderSettings& settings) {
   if (flags.sampler) settings.sampler = *ParseSampler(*flags.sampler);
   if (flags.light_sampling) settings.light_sampling = *ParseLightSampling(*flags.light_sampling);
   if (flags.glossy_mis) settings.glossy_mis = *flags.glossy_mis == "on";
+  if (flags.target_scope) settings.target_scope = *ParseTargetScope(*flags.target_scope);
 }
 
 void AddTargetErrorsOption(CLI::App* command, std::vector<float>& target_errors) {

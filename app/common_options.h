@@ -27,14 +27,17 @@ void CheckSizeFlag(const char* flag, const std::optional<int>& value);
 // what it grants, with a warning that says so (TBB would print its own and run N).
 int ThreadsToUse(int requested);
 
-// --sampler, --light-sampling, --glossy-mis, spelled and checked as `render` spells them;
-// each, when given, overrides the scene's render section.
+// --sampler, --light-sampling, --glossy-mis, --target-scope, spelled and checked as `render` spells
+// them; each, when given, overrides the scene's render section.
 struct SamplingFlags {
   std::optional<std::string> sampler;         // independent | stratified | sobol
   std::optional<std::string> light_sampling;  // area | solid-angle
   std::optional<std::string> glossy_mis;      // on | off
+  std::optional<std::string> target_scope;    // image | pixel: what --target-error bounds
 };
 void AddSamplingOptions(CLI::App* command, SamplingFlags& flags);
+// --target-scope alone (render spells its other sampling flags itself).
+void AddTargetScopeOption(CLI::App* command, SamplingFlags& flags);
 void ApplySamplingFlags(const SamplingFlags& flags, RenderSettings& settings);
 
 // --target-error E1,E2,...: the target errors the auto runs of compare and figures sweep.

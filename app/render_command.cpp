@@ -114,10 +114,12 @@ void AddEffectOptions(CLI::App* render, RenderArguments& args) {
       ->check(CLI::IsMember({"on", "off"}));
   render
       ->add_option("--target-error", args.target_error,
-                   fmt::format("auto methods: the relMSE of each pixel's mean to sample to "
-                               "(default {:g}); overrides the scene's render.target_error",
+                   fmt::format("auto methods: the relMSE to sample to, the image's mean or "
+                               "each pixel's (--target-scope) (default {:g}); overrides the "
+                               "scene's render.target_error",
                                kDefaultTargetError))
       ->type_name("RELMSE");
+  AddTargetScopeOption(render, args.sampling);
   render
       ->add_option("--time-budget", args.time_budget,
                    "auto pixel methods: render in progressive passes until this many seconds "

@@ -26,11 +26,13 @@ SceneDescription Small(const std::string& builtin, int width, int height) {
 }
 
 RenderResult RenderEffect(const Scene& scene, Effect effect, Method method, int rays,
-                          float target = kDefaultTargetError, int threads = 2, int tile = 16) {
+                          float target = kDefaultTargetError, int threads = 2, int tile = 16,
+                          TargetScope scope = TargetScope::kImage) {
   RenderOptions options;
   options.settings = scene.description().render;
   options.settings[effect] = {method, rays};
   options.settings.target_error = target;
+  options.settings.target_scope = scope;
   options.seed = 11;
   options.threads = threads;
   options.tile_size = tile;
@@ -114,11 +116,13 @@ TEST(NestedAuto, BitIdenticalForOneAndTwoThreadsAndAnyTileSize) {
   }
 }
 
+// (Every point held to the target: --target-scope pixel.)
 TEST(GlossyAuto, ConvergesToTheUniformReferenceFasterThanUniform) {
   const Scene scene(Small("fig7", 48, 36));
   const RenderResult reference = RenderEffect(scene, Effect::kGlossy, Method::kUniform, 1024);
   const RenderResult uniform = RenderEffect(scene, Effect::kGlossy, Method::kUniform, 256);
-  const RenderResult automatic = RenderEffect(scene, Effect::kGlossy, Method::kAuto, 1024, 1e-5f);
+  const RenderResult automatic =
+      RenderEffect(scene, Effect::kGlossy, Method::kAuto, 1024, 1e-5f, 2, 16, TargetScope::kPixel);
   const double error = RelMse(automatic, reference), uniform_error = RelMse(uniform, reference);
   const uint64_t auto_rays = automatic.counts.effect(Effect::kGlossy).rays;
   const uint64_t uniform_rays = uniform.counts.effect(Effect::kGlossy).rays;

@@ -28,11 +28,13 @@ SceneDescription Small(const std::string& builtin, int width, int height) {
 }
 
 RenderResult RenderAuto(const Scene& scene, float target, int max_rays, int threads = 2,
-                        int tile = 16, Effect effect = Effect::kAa) {
+                        int tile = 16, Effect effect = Effect::kAa,
+                        TargetScope scope = TargetScope::kImage) {
   RenderOptions options;
   options.settings = scene.description().render;
   options.settings[effect] = {Method::kAuto, max_rays};
   options.settings.target_error = target;
+  options.settings.target_scope = scope;
   options.seed = 7;
   options.threads = threads;
   options.tile_size = tile;
@@ -104,10 +106,12 @@ TEST(AutoRender, CountsArePowersOfTwoFromTheMinimumToTheMaximum) {
   EXPECT_FALSE(r.cancelled);
 }
 
+// --target-scope pixel: every pixel's own estimate is held to the target.
 TEST(AutoRender, SmallerTargetsSpendMoreAndLayerStaysAtOrBelowTheTargetWhereItStopped) {
   const Scene scene(Small("default", 48, 36));
-  const RenderResult coarse = RenderAuto(scene, 1e-3f, 256);
-  const RenderResult fine = RenderAuto(scene, 1e-5f, 256);
+  const RenderResult coarse =
+      RenderAuto(scene, 1e-3f, 256, 2, 16, Effect::kAa, TargetScope::kPixel);
+  const RenderResult fine = RenderAuto(scene, 1e-5f, 256, 2, 16, Effect::kAa, TargetScope::kPixel);
   EXPECT_GT(fine.rays().camera, coarse.rays().camera);
   for (int y = 0; y < 36; ++y)
     for (int x = 0; x < 48; ++x) {
@@ -219,6 +223,7 @@ TEST(AutoRender, EstimateOfStoppedPixelsTracksTheirErrorAndStaysBelowTheTarget) 
   // Over the pixels the statistics stopped, the error reached is within 0.5x-2x of what
   // their estimates said, and below the target: each stopped with an estimate at most the
   // target, and neighbour dilation takes many further (measured: 0.1x-0.25x the target).
+  // That is --target-scope pixel's promise (the image scope's: target_scope_test.cpp).
   SceneDescription description = Small("default", 24, 18);
   description.render.sampler = SampleSequence::kIndependent;
   description.render.shadows = {Method::kUniform, 1};
@@ -229,7 +234,7 @@ TEST(AutoRender, EstimateOfStoppedPixelsTracksTheirErrorAndStaysBelowTheTarget) 
   reference_options.seed = 99;
   const Image reference = Render(scene, reference_options).film.ToImage();
   for (float target : {1e-3f, 1e-4f}) {
-    const RenderResult r = RenderAuto(scene, target, 4096);
+    const RenderResult r = RenderAuto(scene, target, 4096, 2, 16, Effect::kAa, TargetScope::kPixel);
     const StoppedPixels s = StoppedPixelsError(r.film, reference, 4096);
     std::printf("target %g: %d pixels stopped by the statistics, relMSE %g, estimated %g\n", target,
                 s.pixels, s.achieved, s.estimated);

@@ -39,7 +39,9 @@ struct AutoSettings {
 // The variance exponent the samplers reach on the integrands a render has (edges, shadows'
 // visibility, glossy lobes): measured slopes of relMSE against N of -1.3 to -1.6 for
 // stratified and Sobol samples (docs/benchmarks.md, "Convergence"); 1.5 is their middle.
-inline float VarianceExponentOf(bool stratified_samples) { return stratified_samples ? 1.5f : 1.0f; }
+inline float VarianceExponentOf(bool stratified_samples) {
+  return stratified_samples ? 1.5f : 1.0f;
+}
 
 template <class D>
 concept AutoDomain = requires(D& d, const D& c, BlockedMean& mean, int i) {
@@ -48,7 +50,10 @@ concept AutoDomain = requires(D& d, const D& c, BlockedMean& mean, int i) {
 };
 
 // A domain may put a floor under the estimate: the error its samples cannot show, e.g.
-// shadow samples that all agree although nothing proves the rest of the light would.
+// shadow samples that all agree although nothing proves the rest of the light would. The
+// floor decides stopping and is part of the error reported: without it, a pixel whose few
+// samples agreed would say it is exact, and the image's estimate (which --target-scope
+// image spends its budget by) would miss what such pixels hide.
 template <class D>
 concept HasErrorFloor = requires(const D& d, int count) {
   { d.ErrorFloor(count) } -> std::convertible_to<float>;
@@ -79,6 +84,13 @@ class AutoPoint {
   template <AutoDomain Domain>
   void Continue(Domain& domain, const StoppingSchedule& schedule) {
     DrawTo(domain, schedule.Next(mean_.count()));
+  }
+
+  // Estimates the error again with the blocks' estimate times `faster` (ConvergenceRatio's
+  // measured factor, for the pixel passes, rather than the assumed exponent's).
+  void Rescore(float faster) {
+    if (mean_.count() >= 2)
+      error_ = RelativeSquaredError(mean_.VarianceOfMean() * faster, mean_.Mean());
   }
 
   int count() const { return mean_.count(); }
@@ -131,9 +143,7 @@ AutoResult Auto(Domain& domain, const AutoSettings& settings) {
   point.Start(domain, schedule, settings.variance_exponent);
   while (AutoWantsMore(point.count(), error(), domain.Gated(), settings))
     point.Continue(domain, schedule);
-  // The estimate reported is the samples' own: a floor decides stopping, it is not an error
-  // the samples showed.
-  return {point.Mean(), point.count(), point.error(), point.count() > schedule.first()};
+  return {point.Mean(), point.count(), error(), point.count() > schedule.first()};
 }
 
 }  // namespace adaptrace

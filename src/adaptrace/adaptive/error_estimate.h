@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace adaptrace {
 
@@ -72,12 +73,59 @@ class BlockedMean {
     }
     return spread / static_cast<float>(blocks * (blocks - 1));
   }
+  // The same from 4 blocks of 4 (count at least kBlocks): with VarianceOfMean, how fast the
+  // spread falls with the block size, which is how fast this sequence converges
+  // (ConvergenceRatio).
+  Rgb VarianceOfMeanFromQuarters() const {
+    const float size = static_cast<float>(count_) / 4;
+    const Rgb mean = Mean();
+    Rgb spread(0.0f);
+    for (int q = 0; q < 4; ++q) {
+      const Rgb d =
+          (blocks_[4 * q] + blocks_[4 * q + 1] + blocks_[4 * q + 2] + blocks_[4 * q + 3]) / size -
+          mean;
+      spread += d * d;
+    }
+    return spread / 12.0f;
+  }
 
  private:
   std::array<Rgb, kBlocks> blocks_{};
   Rgb total_{0.0f};
   int count_ = 0;
   int target_ = 0;
+};
+
+// How much better a whole prefix is than its kBlocks blocks' spread says, measured over many
+// points rather than assumed. For independent samples both spreads estimate the variance of
+// the mean; for a sequence whose variance falls as n^-a, the spread of 4 blocks is
+// 4^(1-a) times that of 16, and the whole mean's variance is 16^(1-a) = (that ratio)^2
+// times the 16 blocks' estimate. Summed over points (the noisiest weigh most, as they do in
+// an image's relMSE), the ratio is stable where one point's 4 blocks are not.
+class ConvergenceRatio {
+ public:
+  template <class RelativeError>
+  void Add(const BlockedMean& mean, RelativeError&& relative) {
+    if (mean.count() < BlockedMean::kBlocks) return;
+    fine_ += relative(mean.VarianceOfMean(), mean.Mean());
+    coarse_ += relative(mean.VarianceOfMeanFromQuarters(), mean.Mean());
+  }
+  // The factor on the 16 blocks' estimate: between 1/16 (a = 2) and 1 (independent);
+  // `prior` without data.
+  float Faster(float prior) const {
+    if (!(fine_ > 0)) return prior;
+    const double ratio = Ratio();
+    return static_cast<float>(ratio * ratio);
+  }
+  // The exponent a itself (the variance of the mean falls as n^-a), `prior` without data.
+  float Exponent(float prior) const {
+    return fine_ > 0 ? static_cast<float>(1 - std::log(Ratio()) / std::log(4.0)) : prior;
+  }
+
+ private:
+  double Ratio() const { return std::clamp(coarse_ / fine_, 0.25, 1.0); }
+
+  double fine_ = 0, coarse_ = 0;
 };
 
 // The relMSE that a squared error per channel amounts to at value `mean`, as

@@ -154,6 +154,7 @@ class MpiTileExchange final : public TileExchange {
 
   SharedPixels ShareAutoPixels(std::vector<AutoPixel>& pixels,
                                const std::vector<uint8_t>& active) override;
+  bool ShareFromRoot(std::vector<uint8_t>& bytes) override;
   void Finish(RenderResult& result) override;
 
  private:
@@ -466,6 +467,21 @@ TileExchange::SharedPixels MpiTileExchange::ShareAutoPixels(std::vector<AutoPixe
     }
   }
   return shared;
+}
+
+bool MpiTileExchange::ShareFromRoot(std::vector<uint8_t>& bytes) {
+  int cancelled = cancel_.load() || Interrupted() ? 1 : 0, any_cancelled = 0;
+  Check(MPI_Allreduce(&cancelled, &any_cancelled, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD),
+        "MPI_Allreduce");
+  if (any_cancelled) {
+    cancel_.store(true);
+    return true;
+  }
+  uint64_t size = bytes.size();
+  Check(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  bytes.resize(size);
+  Check(MPI_Bcast(bytes.data(), static_cast<int>(size), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  return false;
 }
 
 void MpiTileExchange::Finish(RenderResult& result) {

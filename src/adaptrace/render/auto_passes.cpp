@@ -1,3 +1,4 @@
+#include <adaptrace/adaptive/error_budget.h>
 #include <adaptrace/adaptive/neighbour_dilation.h>
 #include <adaptrace/render/auto_passes.h>
 #include <adaptrace/render/motion_footprint.h>
@@ -8,28 +9,54 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 
 namespace adaptrace {
 
 namespace {
 
-// Which pixels ask for more after a pass at `count` samples (before dilation).
+// Which pixels ask for more after a pass (before dilation): `candidate(i)` says whether
+// pixel i may sample on, `above(i)` whether its estimate asks for it.
+template <class Candidate, class Above>
 std::vector<uint8_t> Asks(const std::vector<AutoPixel>& pixels, const std::vector<uint8_t>& moving,
-                          int width, int height, int count, const AutoSettings& settings) {
+                          int width, int height, const AutoSettings& settings,
+                          Candidate&& candidate, Above&& above) {
   std::vector<uint8_t> asks(pixels.size(), 0);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = static_cast<size_t>(y) * width + x;
       const AutoPixel& p = pixels[i];
-      if (p.point.count() != count) continue;  // stopped before this pass (or never drawn)
+      const int count = p.point.count();
+      if (!candidate(i) || count >= settings.max_samples) continue;
       const bool gated = p.gate.Differs() || moving[i] ||
                          AnyNeighbour(width, height, x, y, [&](size_t a, size_t b) {
                            return !pixels[b].gate.Empty() &&
                                   !SameSurface(pixels[a].gate.first(), pixels[b].gate.first());
                          });
-      asks[i] = AutoWantsMore(count, p.point.error(), gated, settings) ? 1 : 0;
+      asks[i] = (gated && count < settings.gated_samples) || above(i) ? 1 : 0;
     }
   return asks;
+}
+
+// --target-scope image: every pixel below its maximum is a candidate, ranked by what a
+// doubling gains per sample, its estimate over its count (error_budget.h): a pixel that
+// stopped in an earlier pass samples on again when it becomes the best buy.
+std::vector<float> GainPerSample(const std::vector<AutoPixel>& pixels) {
+  std::vector<float> gain(pixels.size(), 0.0f);
+  for (size_t i = 0; i < pixels.size(); ++i)
+    if (pixels[i].point.count() > 0)
+      gain[i] = pixels[i].point.error() / static_cast<float>(pixels[i].point.count());
+  return gain;
+}
+
+// How fast the image's pixels converge, measured over all of them (ConvergenceRatio); the
+// assumed exponent for independent samples, which converge as 1/n by construction.
+ConvergenceRatio MeasuredConvergence(const std::vector<AutoPixel>& pixels,
+                                     const AutoSettings& settings) {
+  ConvergenceRatio ratio;
+  if (settings.variance_exponent == 1) return ratio;
+  for (const AutoPixel& p : pixels) ratio.Add(p.point.mean(), RelativeSquaredError);
+  return ratio;
 }
 
 }  // namespace
@@ -65,11 +92,21 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
   bool stopped = false;
   uint64_t tiles_rendered = 0;
   double last_pass_seconds = 0, last_pass_samples = 0;
-  for (int count = schedule.first(), pass = 0;; count = schedule.Next(count), ++pass) {
+  const bool image_scope = options.settings.target_scope == TargetScope::kImage;
+  for (int pass = 0;; ++pass) {
+    // The pixels this pass steps, the samples they draw (the first count, or doubling their
+    // own), and the largest count they reach.
     size_t work = 0;
-    for (uint8_t a : active) work += a;
-    // The samples this pass draws: the first count, then as many again (doubling).
-    const double pass_samples = static_cast<double>(work) * (pass == 0 ? count : count / 2);
+    double pass_samples = 0;
+    int count = 0;
+    for (size_t i = 0; i < size; ++i) {
+      if (!active[i]) continue;
+      const int had = pixels[i].point.count();
+      const int next = had == 0 ? schedule.first() : schedule.Next(had);
+      ++work;
+      pass_samples += next - had;
+      count = std::max(count, next);
+    }
     const auto pass_start = std::chrono::steady_clock::now();
     if (pass > 0 && options.time_budget_s > 0 && !options.exchange) {
       const double elapsed = std::chrono::duration<double>(pass_start - start).count();
@@ -130,12 +167,50 @@ RenderResult RenderAutoPasses(const Scene& scene, const RenderOptions& options) 
     last_pass_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count();
     last_pass_samples = pass_samples;
-    if (count >= schedule.max()) break;
-    const std::vector<uint8_t> dilated =
-        DilateOverNeighbours(width, height, Asks(pixels, moving, width, height, count, settings));
+    // Every pixel's estimate at the convergence the image shows (the same on every process:
+    // they hold the same states).
+    const ConvergenceRatio convergence = MeasuredConvergence(pixels, settings);
+    const float prior =
+        std::pow(static_cast<float>(BlockedMean::kBlocks), 1 - settings.variance_exponent);
+    const float faster = convergence.Faster(prior);
+    for (size_t i = 0; i < size; ++i) {
+      if (pixels[i].point.count() == 0) continue;
+      pixels[i].point.Rescore(faster);
+      result.film.SetErrorEstimate(static_cast<int>(i % width), static_cast<int>(i / width),
+                                   pixels[i].point.error());
+    }
+    // Who samples on: any pixel below its maximum (one that stopped in an earlier pass too,
+    // when the image's measured convergence raised its estimate) whose estimate is above the
+    // target (pixel scope), or whose gain per sample is above the threshold that brings the
+    // image's estimate to the target (image scope).
+    std::vector<uint8_t> asks;
+    if (image_scope) {
+      std::vector<float> errors(size);
+      std::vector<int> counts(size);
+      std::vector<uint8_t> candidates(size);
+      for (size_t i = 0; i < size; ++i) {
+        errors[i] = pixels[i].point.error();
+        counts[i] = pixels[i].point.count();
+        candidates[i] = counts[i] > 0 && counts[i] < schedule.max();
+      }
+      const std::vector<float> gain = GainPerSample(pixels);
+      const float threshold =
+          DoublingThreshold(errors, counts, candidates, settings.target_error,
+                            convergence.Exponent(settings.variance_exponent), schedule.max());
+      asks = Asks(
+          pixels, moving, width, height, settings, [&](size_t i) { return candidates[i] != 0; },
+          [&](size_t i) { return gain[i] > threshold; });
+    } else {
+      asks = Asks(
+          pixels, moving, width, height, settings,
+          [&](size_t i) { return pixels[i].point.count() > 0; },
+          [&](size_t i) { return pixels[i].point.error() > settings.target_error; });
+    }
+    const std::vector<uint8_t> dilated = DilateOverNeighbours(width, height, asks);
     bool any = false;
     for (size_t i = 0; i < size; ++i) {
-      active[i] = dilated[i] && pixels[i].point.count() == count;
+      const int had = pixels[i].point.count();
+      active[i] = dilated[i] && had < schedule.max();
       any |= active[i] != 0;
     }
     if (!any) break;

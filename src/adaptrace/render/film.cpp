@@ -33,8 +33,26 @@ double Film::MeanErrorEstimate() const {
   return error_estimate_.empty() ? 0.0 : sum / static_cast<double>(error_estimate_.size());
 }
 
+PixelCounts Film::Counts(int x, int y) const {
+  PixelCounts counts;
+  const size_t i = Index(x, y);
+  counts.rays = rays_[i];
+  for (int e = 0; e < kEffectCount; ++e)
+    if (!effects_[e].empty()) counts.effects[e] = effects_[e][i];
+  return counts;
+}
+
+void Film::AddCounts(int x, int y, const PixelCounts& counts) {
+  const size_t i = Index(x, y);
+  rays_[i] += counts.rays;
+  for (int e = 0; e < kEffectCount; ++e)
+    if (!effects_[e].empty()) effects_[e][i] += counts.effects[e];
+}
+
 float Film::NestedErrorEstimate(Effect e, int x, int y) const {
   if (!tracks(e)) return 0;
+  const std::vector<float>& kept = nested_estimate_[static_cast<int>(e)];
+  if (!kept.empty()) return kept[Index(x, y)];
   const double camera = std::max<uint32_t>(1, rays(x, y).camera);
   return static_cast<float>(effect(e, x, y).estimated_error * kErrorUnit / (camera * camera));
 }
@@ -48,11 +66,22 @@ double Film::MeanNestedErrorEstimate(Effect e) const {
 
 void Film::EstimateFromNestedErrors() {
   TrackErrorEstimate();
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x)
-      SetErrorEstimate(
-          x, y,
-          NestedErrorEstimate(Effect::kShadows, x, y) + NestedErrorEstimate(Effect::kGlossy, x, y));
+  for (Effect e : {Effect::kShadows, Effect::kGlossy}) {
+    std::vector<float>& kept = nested_estimate_[static_cast<int>(e)];
+    kept.clear();  // from the counts as they are now
+    if (!tracks(e)) continue;
+    std::vector<float> shares(size_);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) shares[Index(x, y)] = NestedErrorEstimate(e, x, y);
+    kept = std::move(shares);
+  }
+  for (size_t i = 0; i < size_; ++i) {
+    float sum = 0;
+    for (Effect e : {Effect::kShadows, Effect::kGlossy})
+      if (!nested_estimate_[static_cast<int>(e)].empty())
+        sum += nested_estimate_[static_cast<int>(e)][i];
+    error_estimate_[i] = sum;
+  }
 }
 
 RayCounts Film::TotalRays() const {

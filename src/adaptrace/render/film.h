@@ -38,6 +38,22 @@ class Film {
       if (!effects_[e].empty()) effects_[e][i] = counts.effects[e];
   }
 
+  // Pixel (x, y) of `from`, a film of the same size and tracked effects: colour and counts.
+  void CopyPixel(const Film& from, int x, int y) {
+    const size_t i = Index(x, y);
+    colour_[i] = from.colour_[i];
+    rays_[i] = from.rays_[i];
+    for (int e = 0; e < kEffectCount; ++e)
+      if (!effects_[e].empty()) effects_[e][i] = from.effects_[e][i];
+  }
+
+  // Pixel (x, y)'s counts as Set stored them: rays, and the tracked effects'.
+  PixelCounts Counts(int x, int y) const;
+  // Adds to pixel (x, y)'s counts rays its colour no longer shows (those of a pass that
+  // rendered it before the one that made its colour), so that the film still sums to the
+  // render's totals. Call after EstimateFromNestedErrors, which reads the counts.
+  void AddCounts(int x, int y, const PixelCounts& counts);
+
   const Rgb& colour(int x, int y) const { return colour_[Index(x, y)]; }
   const BasicRayCounts<uint32_t>& rays(int x, int y) const { return rays_[Index(x, y)]; }
   bool tracks(Effect e) const { return !effects_[static_cast<int>(e)].empty(); }
@@ -59,7 +75,8 @@ class Film {
   float NestedErrorEstimate(Effect e, int x, int y) const;
   double MeanNestedErrorEstimate(Effect e) const;
   // Tracks the error estimate and sets it from the nested effects' shares (renders whose
-  // pixel domain has no estimate of its own).
+  // pixel domain has no estimate of its own); the shares are kept, and NestedErrorEstimate
+  // returns them from then on.
   void EstimateFromNestedErrors();
 
   RayCounts TotalRays() const;
@@ -87,6 +104,7 @@ class Film {
   Uninitialised<BasicRayCounts<uint32_t>> rays_;
   std::array<std::vector<BasicEffectCounts<uint32_t>>, kEffectCount> effects_;
   std::vector<float> error_estimate_;
+  std::array<std::vector<float>, kEffectCount> nested_estimate_;  // EstimateFromNestedErrors
 };
 
 }  // namespace adaptrace

@@ -88,6 +88,11 @@ class TileExchange {
   virtual SharedPixels ShareAutoPixels(std::vector<AutoPixel>& pixels,
                                        const std::vector<uint8_t>& active) = 0;
 
+  // The nested auto passes (nested_passes.h), between passes: the root's `bytes` (which
+  // pixels are rendered again, at what target) replace every other process's. Returns
+  // whether some process was interrupted.
+  virtual bool ShareFromRoot(std::vector<uint8_t>& bytes) = 0;
+
   // At the end of the render: sums the effect times and the threads over the processes,
   // and fills result.tiles_per_process (on the root).
   virtual void Finish(RenderResult& result) = 0;

@@ -37,6 +37,7 @@ std::string SettingsKey(const RenderSettings& settings) {
   bool any_auto = false;
   for (Effect e : kAllEffects) any_auto = any_auto || settings[e].method == Method::kAuto;
   if (any_auto) key += fmt::format("target_error:{};", settings.target_error);
+  if (any_auto) key += fmt::format("target_scope:{};", TargetScopeName(settings.target_scope));
   return key;
 }
 

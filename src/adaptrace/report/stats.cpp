@@ -67,6 +67,7 @@ nlohmann::json RenderStatsJson(const SceneDescription& scene, const RenderOption
       {"light_sampling", LightSamplingName(options.settings.light_sampling)},
       {"glossy_mis", options.settings.glossy_mis},
       {"target_error", std::stod(fmt::format("{}", options.settings.target_error))},
+      {"target_scope", TargetScopeName(options.settings.target_scope)},
       // --time-budget (seconds), null without one.
       {"time_budget_s", options.time_budget_s > 0 ? nlohmann::json(options.time_budget_s)
                                                   : nlohmann::json(nullptr)}};
@@ -89,8 +90,10 @@ std::string RenderSummary(const RenderOptions& options, const RenderResult& resu
                                     result.film.width(), result.film.height(), result.seconds,
                                     result.threads, kinds, r.total(), MraysPerSecond(result));
   if (result.film.tracks_error_estimate())
-    summary += fmt::format("\n  estimated relMSE {:.3g} (target {:g} per pixel)",
-                           result.film.MeanErrorEstimate(), options.settings.target_error);
+    summary += fmt::format(
+        "\n  estimated relMSE {:.3g} (target {:g} {})", result.film.MeanErrorEstimate(),
+        options.settings.target_error,
+        options.settings.target_scope == TargetScope::kPixel ? "per pixel" : "for the image");
   for (Effect e : kAllEffects) {
     const EffectSettings& settings = options.settings[e];
     const auto& c = result.counts.effect(e);

@@ -125,6 +125,16 @@ std::optional<SampleSequence> ParseSampler(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view TargetScopeName(TargetScope scope) {
+  return scope == TargetScope::kPixel ? "pixel" : "image";
+}
+
+std::optional<TargetScope> ParseTargetScope(std::string_view name) {
+  if (name == "image") return TargetScope::kImage;
+  if (name == "pixel") return TargetScope::kPixel;
+  return std::nullopt;
+}
+
 std::string_view LightSamplingName(LightSampling sampling) {
   return sampling == LightSampling::kSolidAngle ? "solid-angle" : "area";
 }

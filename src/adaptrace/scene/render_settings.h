@@ -50,6 +50,12 @@ struct EffectSettings {
 // How quad lights are sampled (render/quad_light_sampling.h): uniformly over their area, or
 // over the solid angle of their part above the shading point's horizon.
 enum class LightSampling : uint8_t { kArea, kSolidAngle };
+// What --target-error bounds (--target-scope): the image's relMSE, the mean of its pixels'
+// (image: the auto methods spend rays where they lower that mean most, so a pixel may end
+// above the target where others are below it, exact ones at 0), or every pixel's own
+// (pixel: the image's relMSE then ends below the target, far below where many pixels are
+// exact).
+enum class TargetScope : uint8_t { kImage, kPixel };
 // The default --target-error: the default scene at 320x240 shows no visible noise there
 // (docs/benchmarks.md, "auto").
 inline constexpr float kDefaultTargetError = 2e-4f;
@@ -72,6 +78,7 @@ struct RenderSettings {
   bool glossy_mis = true;
   // The relMSE of each point's mean that the `auto` methods sample to (--target-error).
   float target_error = kDefaultTargetError;
+  TargetScope target_scope = TargetScope::kImage;
   bool operator==(const RenderSettings&) const = default;
 
   EffectSettings& operator[](Effect e);
@@ -104,6 +111,10 @@ bool UsesNestedAuto(const RenderSettings& settings);
 // "independent", "sobol": the names of --sampler and the scene files' "sampler".
 std::string_view SamplerName(SampleSequence sampler);
 std::optional<SampleSequence> ParseSampler(std::string_view name);
+
+// "image", "pixel": the names of --target-scope and the scene files' "target_scope".
+std::string_view TargetScopeName(TargetScope scope);
+std::optional<TargetScope> ParseTargetScope(std::string_view name);
 
 // "area", "solid-angle": the names of --light-sampling and the scene files' "light_sampling".
 std::string_view LightSamplingName(LightSampling sampling);

@@ -126,6 +126,7 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   effects.push_back("light_sampling");
   effects.push_back("glossy_mis");
   effects.push_back("target_error");
+  effects.push_back("target_scope");
   const CheckedObject object(value, "render", effects);
   RenderSettings& render = reader.scene().render;
   if (const LocatedValue* sampler = object.Optional("sampler"))
@@ -141,6 +142,9 @@ void ReadRender(const LocatedValue& value, SceneReader& reader) {
   if (const LocatedValue* target = object.Optional("target_error")) {
     render.target_error = ReadPositiveFloat(*target, "render \"target_error\"");
   }
+  if (const LocatedValue* scope = object.Optional("target_scope"))
+    render.target_scope = ReadName(*scope, "target_scope", "target scope",
+                                   "target scopes are \"image\", \"pixel\"", ParseTargetScope);
   for (Effect effect : kAllEffects) {
     if (const LocatedValue* settings = object.Optional(EffectName(effect))) {
       ReadEffect(*settings, effect, render[effect]);

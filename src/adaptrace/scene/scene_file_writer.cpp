@@ -138,6 +138,7 @@ std::string SceneToJson(const SceneDescription& scene) {
     render[std::string(EffectName(effect))] = json;
   }
   render["target_error"] = FloatJson(scene.render.target_error);
+  render["target_scope"] = std::string(TargetScopeName(scene.render.target_scope));
   root["render"] = render;
 
   OrderedJson materials = OrderedJson::object();
