@@ -3,6 +3,8 @@
 //                   [--width W] [--height H] [--sampler S] [--light-sampling L]
 //                   [--glossy-mis on|off] [--threads N] [--seed S] [-q]
 
+#include <adaptrace/distributed/session.h>
+#include <adaptrace/distributed/shared_comparison.h>
 #include <adaptrace/render/film.h>
 #include <adaptrace/report/compare_report.h>
 #include <adaptrace/scene/scene_source.h>
@@ -90,24 +92,38 @@ void RunCompare(const CompareArguments& args) {
   if (!args.no_cache)
     job.reference.cache_dir =
         args.cache.empty() ? DefaultReferenceCache(job.out) : std::filesystem::path(args.cache);
-  PrepareReportFolder(job.out);
+  const bool root = distributed::IsRoot();
+  if (root) PrepareReportFolder(job.out);  // under MPI only the root writes
 
   RenderOptions options;
   options.threads = ThreadsToUse(args.threads);
   options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();
-  CompareProgress progress(!args.quiet);
-  PlanProgress(job, options, progress);
+  // Under MPI: every rank got this far (or the root reports the first one's error); then
+  // every rank shares every render of the plan (docs/distributed.md).
+  distributed::AgreeToStart();
+  const std::unique_ptr<ComparisonPeers> peers =
+      distributed::MakeComparisonPeers(options.cancel, options.threads);
+  CompareProgress progress(!args.quiet && root);
   const CompareReport report = [&] {
     try {
-      return RunComparison(job, options, &progress);
+      if (root) PlanProgress(job, options, progress);
+      CompareReport made = RunComparison(job, options, root ? &progress : nullptr, peers.get());
+      if (peers) peers->Finish();
+      return made;
     } catch (const ComparisonCancelled& e) {
       // The report is written only once every run is done: nothing half-made is left.
       throw Interrupted(fmt::format("adaptrace: interrupted: {}; no report written to {}", e.what(),
                                     job.out.string()));
+    } catch (const distributed::PeerFailed&) {
+      throw;
+    } catch (const std::exception& e) {
+      if (peers) peers->Abandon(e.what());  // the other ranks wait for the root's word
+      throw;
     }
   }();
+  if (!root) return;
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {} renders in {}\n", progress.planned(),
                FormatDuration(progress.elapsed()));

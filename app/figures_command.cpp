@@ -4,6 +4,8 @@
 //
 // Every paper figure's comparison into DIR/<fig>/ and a gallery DIR/index.html linking them.
 
+#include <adaptrace/distributed/session.h>
+#include <adaptrace/distributed/shared_comparison.h>
 #include <adaptrace/render/film.h>
 #include <adaptrace/report/compare_report.h>
 #include <adaptrace/report/compare_results.h>
@@ -215,43 +217,65 @@ void RunFigures(const FiguresArguments& args) {
     job.heatmap_caption = spec.heatmap_caption;
     jobs.push_back(std::move(job));
   }
-  PrepareGalleryFolder(out);
-  for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
+  const bool root = distributed::IsRoot();
+  if (root) {  // under MPI only the root writes
+    PrepareGalleryFolder(out);
+    for (const CompareJob& job : jobs) PrepareReportFolder(job.out);
+  }
 
   RenderOptions options;
   options.threads = ThreadsToUse(args.threads);
   options.seed = seed;
   options.show_progress = !args.quiet;
   options.cancel = &InstallInterruptHandlers();
-  CompareProgress progress(!args.quiet);
-  for (const CompareJob& job : jobs) PlanProgress(job, options, progress);
-
-  std::vector<GalleryEntry> gallery;
-  for (size_t j = 0; j < jobs.size(); ++j) {
-    const CompareJob& job = jobs[j];
-    const CompareReport report = [&] {
-      try {
-        return RunComparison(job, options, &progress);
-      } catch (const ComparisonCancelled& e) {
-        // Figures finished before keep their folders; the gallery is written only at the end.
-        throw Interrupted(fmt::format(
-            "adaptrace: interrupted in {}: {}; {} of {} figures done, no gallery written", job.name,
-            e.what(), j, jobs.size()));
-      }
-    }();
-    const nlohmann::ordered_json results = CompareResultsJson(report);
-    GalleryEntry entry;
-    entry.name = job.name;
-    entry.title = job.title;
-    entry.caption = job.caption;
-    entry.thumbnail = job.name + "/" + results["runs"][thumbnails[j]]["image"].get<std::string>();
-    entry.width = report.reference.image.width;
-    entry.height = report.reference.image.height;
-    entry.summary = results;
-    gallery.push_back(std::move(entry));
-    if (!args.quiet) fmt::print("{}:\n{}", job.name, CompareSummaryText(report, job.out));
+  // Under MPI: every rank got this far (or the root reports the first one's error); then
+  // every rank shares every render of every figure (docs/distributed.md).
+  distributed::AgreeToStart();
+  const std::unique_ptr<ComparisonPeers> peers =
+      distributed::MakeComparisonPeers(options.cancel, options.threads);
+  CompareProgress progress(!args.quiet && root);
+  size_t done = 0;  // figures finished
+  try {
+    if (root)
+      for (const CompareJob& job : jobs) PlanProgress(job, options, progress);
+    std::vector<GalleryEntry> gallery;
+    for (; done < jobs.size(); ++done) {
+      const CompareJob& job = jobs[done];
+      const CompareReport report =
+          RunComparison(job, options, root ? &progress : nullptr, peers.get());
+      if (!root) continue;
+      const nlohmann::ordered_json results = CompareResultsJson(report);
+      GalleryEntry entry;
+      entry.name = job.name;
+      entry.title = job.title;
+      entry.caption = job.caption;
+      entry.thumbnail =
+          job.name + "/" + results["runs"][thumbnails[done]]["image"].get<std::string>();
+      entry.width = report.reference.image.width;
+      entry.height = report.reference.image.height;
+      entry.summary = results;
+      gallery.push_back(std::move(entry));
+      if (!args.quiet) fmt::print("{}:\n{}", job.name, CompareSummaryText(report, job.out));
+    }
+    const auto write_gallery = [&] { WriteGallery(out, gallery, progress.elapsed()); };
+    if (peers) {
+      peers->RootStep(write_gallery);
+      peers->Finish();
+    } else {
+      write_gallery();
+    }
+  } catch (const ComparisonCancelled& e) {
+    // Figures finished before keep their folders; the gallery is written only at the end.
+    throw Interrupted(
+        fmt::format("adaptrace: interrupted in {}: {}; {} of {} figures done, no gallery written",
+                    jobs[done].name, e.what(), done, jobs.size()));
+  } catch (const distributed::PeerFailed&) {
+    throw;
+  } catch (const std::exception& e) {
+    if (peers) peers->Abandon(e.what());  // the other ranks wait for the root's word
+    throw;
   }
-  WriteGallery(out, gallery, progress.elapsed());
+  if (!root) return;
   if (!args.quiet) {
     fmt::print(stderr, "adaptrace: {} figures, {} renders in {}\n", jobs.size(), progress.planned(),
                FormatDuration(progress.elapsed()));

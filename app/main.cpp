@@ -52,8 +52,12 @@ int main(int argc, char** argv) {
     if (code != 0) adaptrace::distributed::FailBeforeStart(e.what());
     return code;
   }
-  // Only `render` shares its work between processes; the root runs the other commands.
-  if (!commands.front().app->parsed()) {
+  // `render`, `compare` and `figures` share their work between processes; the root runs
+  // the other commands alone.
+  bool shared = false;
+  for (const char* name : {"render", "compare", "figures"})
+    shared = shared || app.get_subcommand(name)->parsed();
+  if (!shared) {
     adaptrace::distributed::NothingToShare();
     if (!adaptrace::distributed::IsRoot()) return 0;
   }

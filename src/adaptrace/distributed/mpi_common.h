@@ -37,4 +37,9 @@ enum Tag : int {
   kFailure = 6,    // a rank's error before the start (AgreeToStart), to the root
 };
 
+// The messages of a shared comparison (mpi_comparison.cpp), on its own communicator.
+enum ComparisonTag : int {
+  kAlive = 1,  // between agreements: root -> every worker, every worker -> root (no payload)
+};
+
 }  // namespace adaptrace::distributed::mpi

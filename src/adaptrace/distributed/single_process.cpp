@@ -1,5 +1,6 @@
 // session.h in a build without MPI: always one process.
 #include <adaptrace/distributed/session.h>
+#include <adaptrace/distributed/shared_comparison.h>
 
 namespace adaptrace::distributed {
 
@@ -13,5 +14,8 @@ void AgreeToStart() {}
 bool FailBeforeStart(const std::string&) { return true; }
 GatherStats Gathered(const TileExchange*) { return {}; }
 std::unique_ptr<TileExchange> MakeTileExchange(const std::atomic<bool>*, int) { return nullptr; }
+std::unique_ptr<ComparisonPeers> MakeComparisonPeers(const std::atomic<bool>*, int) {
+  return nullptr;
+}
 
 }  // namespace adaptrace::distributed

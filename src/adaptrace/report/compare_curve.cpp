@@ -51,7 +51,8 @@ std::vector<MethodRun> CurveRuns(const CompareJob& job) {
 UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, const Image& reference,
                                  const std::vector<MethodResult>& results,
                                  const FeatureReference& feature, const RenderOptions& options,
-                                 const std::function<void(const std::string&)>& begin) {
+                                 const std::function<void(const std::string&)>& begin,
+                                 ComparisonPeers* peers) {
   UniformCurve curve;
   const std::vector<RenderSettings> ladder = CurveLadderSettings(job);
   if (ladder.empty()) return curve;
@@ -59,10 +60,11 @@ UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, cons
   curve.effect = e;
   curve.method = CurveMethod(e);
   curve.base = ladder.front();
+  const bool measure = IsRootOf(peers);
   const auto point = [&](const RenderSettings& settings, const MethodResult& r) {
     return CurvePoint{
         settings[e].rays, static_cast<double>(r.counts.rays.total()), r.seconds, r.errors.rel_mse,
-        feature.present() ? MeasureFeature(r.image, reference, feature).rel_mse : -1.0};
+        feature.present() && measure ? MeasureFeature(r.image, reference, feature).rel_mse : -1.0};
   };
   for (const RenderSettings& settings : ladder) {
     const int same = SameRun(job.plan, settings);
@@ -72,10 +74,12 @@ UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, cons
     }
     const MethodRun run{CurveLabel(e, settings[e].rays), settings};
     // One at a time: only the numbers are kept, not the images.
-    const std::vector<MethodResult> measured =
-        CompareMethods(scene, {run}, reference, options, [&](int, int, const std::string& label) {
+    const std::vector<MethodResult> measured = CompareMethods(
+        scene, {run}, reference, options,
+        [&](int, int, const std::string& label) {
           if (begin) begin(label);
-        });
+        },
+        peers);
     curve.points.push_back(point(settings, measured.front()));
   }
   return curve;

@@ -124,24 +124,25 @@ namespace {
 // A hard-case scene's feature: its twin's reference (cached like the scene's) and the mask.
 FeatureReference FeatureOf(const CompareJob& job, const RenderOptions& reference_options,
                            const Image& reference, CompareProgress* progress,
-                           const std::string& prefix) {
+                           const std::string& prefix, ComparisonPeers* peers) {
   FeatureReference feature;
   const auto twin = FeaturelessTwin(job.scene, job.description);
   if (!twin) return feature;
   const Scene twin_scene(*twin);
   const auto cached =
       ReferenceCachePath(twin_scene, job.plan.reference_effect, job.reference, reference_options);
-  const bool will_load = !cached.empty() && std::filesystem::exists(cached);
   if (progress)
-    progress->Begin(fmt::format("{}featureless reference, {}{}", prefix, twin->name,
-                                will_load ? " (cached)" : ""));
+    progress->Begin(
+        fmt::format("{}featureless reference, {}{}", prefix, twin->name,
+                    !cached.empty() && std::filesystem::exists(cached) ? " (cached)" : ""));
   const auto start = std::chrono::steady_clock::now();
   bool rendered = false;
   feature.featureless = ReferenceImage(twin_scene, job.plan.reference_effect, job.reference,
-                                       reference_options, &rendered);
+                                       reference_options, &rendered, peers);
   feature.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   feature.cached = !rendered;
   feature.twin = twin->name;
+  if (!IsRootOf(peers)) return feature;  // the root measures
   feature.mask = FeatureMask(reference, feature.featureless);
   for (uint8_t m : feature.mask) feature.pixels += m;
   if (progress) progress->End();
@@ -151,7 +152,7 @@ FeatureReference FeatureOf(const CompareJob& job, const RenderOptions& reference
 }  // namespace
 
 CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
-                            CompareProgress* progress) {
+                            CompareProgress* progress, ComparisonPeers* peers) {
   const Scene scene(job.description);
   CompareReport report;
   report.scene = job.scene;
@@ -173,34 +174,38 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
   reference.seed = ReferenceSeed(options.seed);
   reference.cache_file =
       ReferenceCachePath(scene, job.plan.reference_effect, job.reference, reference_options);
-  const bool will_load =
-      !reference.cache_file.empty() && std::filesystem::exists(reference.cache_file);
   const std::string prefix = job.name.empty() ? "" : job.name + ": ";
   if (progress)
-    progress->Begin(fmt::format("{}reference, {}{}", prefix, reference.description,
-                                will_load ? " (cached)" : ""));
+    progress->Begin(fmt::format(
+        "{}reference, {}{}", prefix, reference.description,
+        !reference.cache_file.empty() && std::filesystem::exists(reference.cache_file) ? " (cached)"
+                                                                                       : ""));
   const auto start = std::chrono::steady_clock::now();
   bool rendered = false;
-  reference.image =
-      ReferenceImage(scene, job.plan.reference_effect, job.reference, reference_options, &rendered);
+  reference.image = ReferenceImage(scene, job.plan.reference_effect, job.reference,
+                                   reference_options, &rendered, peers);
   reference.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   reference.cached = !rendered;
   if (progress) progress->End();
-  report.feature = FeatureOf(job, reference_options, reference.image, progress, prefix);
+  report.feature = FeatureOf(job, reference_options, reference.image, progress, prefix, peers);
 
   std::vector<MethodRun> runs;
   for (const PlannedRun& run : job.plan.runs) runs.push_back(run.run);
-  report.results = CompareMethods(scene, runs, reference.image, options,
-                                  [&](int, int, const std::string& label) {
-                                    if (progress) progress->Begin(prefix + label);
-                                  });
+  const auto begin = [&](const std::string& label) {
+    if (progress) progress->Begin(prefix + label);
+  };
+  report.results = CompareMethods(
+      scene, runs, reference.image, options,
+      [&](int, int, const std::string& label) { begin(label); }, peers);
   report.curve = MeasureUniformCurve(job, scene, reference.image, report.results, report.feature,
-                                     options, [&](const std::string& label) {
-                                       if (progress) progress->Begin(prefix + label);
-                                     });
+                                     options, begin, peers);
   if (progress) progress->End();
-  WriteCompareReport(job.out, report);
+  // Only the root writes; the others learn whether it could (and exit non-zero if not).
+  if (peers)
+    peers->RootStep([&] { WriteCompareReport(job.out, report); });
+  else
+    WriteCompareReport(job.out, report);
   return report;
 }
 

@@ -71,19 +71,23 @@ std::vector<MethodRun> CurveRuns(const CompareJob& job);
 
 // Renders the job's curve (CurveRuns, `begin(label)` before each) and measures it against
 // `reference`, taking the points that are planned runs from `results`.
-// With a present `feature`, each point also gets its in-feature relMSE.
+// With a present `feature`, each point also gets its in-feature relMSE. With `peers` every
+// process renders the curve and the root measures it (the others' points have no errors).
 UniformCurve MeasureUniformCurve(const CompareJob& job, const Scene& scene, const Image& reference,
                                  const std::vector<MethodResult>& results,
                                  const FeatureReference& feature, const RenderOptions& options,
-                                 const std::function<void(const std::string&)>& begin);
+                                 const std::function<void(const std::string&)>& begin,
+                                 ComparisonPeers* peers = nullptr);
 
 // Plans the job's renders (reference: cost 0 when cached) on `progress`.
 void PlanProgress(const CompareJob& job, const RenderOptions& options, CompareProgress& progress);
 
 // Loads or renders the reference, renders every run (threads, seed and show_progress from
-// `options`), writes the report to job.out and returns it.
+// `options`), writes the report to job.out and returns it. With `peers` (under MPI) every
+// process calls it and shares each render; the root alone measures and writes the report,
+// and only its CompareReport is whole (the others' have no images nor errors).
 CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
-                            CompareProgress* progress);
+                            CompareProgress* progress, ComparisonPeers* peers = nullptr);
 
 // Speedup of each result: the uniform run's seconds / its seconds (empty without a uniform run).
 std::optional<double> Speedup(const CompareReport& report, size_t run);

@@ -68,39 +68,58 @@ std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
   return reference.cache_dir / fmt::format("reference-{:016x}.exr", hash);
 }
 
+RenderResult RenderForComparison(const Scene& scene, const RenderOptions& options,
+                                 const std::string& what, ComparisonPeers* peers) {
+  if (peers) return peers->Render(scene, options, what);
+  RenderResult result = Render(scene, options);
+  if (result.cancelled)
+    throw ComparisonCancelled(fmt::format("the {} render was interrupted", what));
+  return result;
+}
+
 Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
-                     const RenderOptions& options, bool* rendered) {
+                     const RenderOptions& options, bool* rendered, ComparisonPeers* peers) {
   RenderOptions reference_options = options;
   reference_options.settings = ReferenceSettings(options.settings, effect, reference.rays);
   reference_options.seed = ReferenceSeed(options.seed);
   const std::filesystem::path cached = ReferenceCachePath(scene, effect, reference, options);
-  if (!cached.empty() && std::filesystem::exists(cached)) {
+  // The cache is the root's: it looks and loads, and the others follow.
+  Image image;
+  const auto load = [&] {
+    if (cached.empty() || !std::filesystem::exists(cached)) return 0;
+    image = ReadExr(cached);
+    return 1;
+  };
+  if (peers ? peers->RootDecides(load) : load()) {
     if (rendered) *rendered = false;
-    return ReadExr(cached);
+    return image;
   }
-  const RenderResult result = Render(scene, reference_options);
-  if (result.cancelled) throw ComparisonCancelled("the reference render was interrupted");
-  Image image = result.film.ToImage();
-  if (!cached.empty()) {
+  const RenderResult result = RenderForComparison(scene, reference_options, "reference", peers);
+  if (rendered) *rendered = true;
+  // Every process takes part in the root's step (the others' image stays empty).
+  const auto save = [&] {
+    image = result.film.ToImage();
+    if (cached.empty()) return;
     std::filesystem::create_directories(reference.cache_dir);
     WriteExr(cached, image);
-  }
-  if (rendered) *rendered = true;
+  };
+  if (peers)
+    peers->RootStep(save);
+  else
+    save();
   return image;
 }
 
 std::vector<MethodResult> CompareMethods(
     const Scene& scene, const std::vector<MethodRun>& runs, const Image& reference,
-    const RenderOptions& options,
-    const std::function<void(int, int, const std::string&)>& progress) {
+    const RenderOptions& options, const std::function<void(int, int, const std::string&)>& progress,
+    ComparisonPeers* peers) {
   std::vector<MethodResult> results;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (progress) progress(static_cast<int>(i), static_cast<int>(runs.size()), runs[i].label);
     RenderOptions run_options = options;
     run_options.settings = runs[i].settings;
-    RenderResult rendered = Render(scene, run_options);
-    if (rendered.cancelled)
-      throw ComparisonCancelled(fmt::format("the {} render was interrupted", runs[i].label));
+    RenderResult rendered = RenderForComparison(scene, run_options, runs[i].label, peers);
     MethodResult result{runs[i],
                         rendered.seconds,
                         rendered.effect_seconds,
@@ -110,7 +129,7 @@ std::vector<MethodResult> CompareMethods(
                         std::move(rendered.film),
                         {},
                         0};
-    result.errors = CompareImages(result.image, reference);
+    if (IsRootOf(peers)) result.errors = CompareImages(result.image, reference);
     result.rays_per_pixel = static_cast<double>(result.counts.rays.total()) /
                             (static_cast<double>(result.image.width) * result.image.height);
     results.push_back(std::move(result));

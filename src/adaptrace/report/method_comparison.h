@@ -27,6 +27,46 @@ class ComparisonCancelled : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The other processes a comparison's renders are shared with (distributed/shared_comparison.h
+// implements it over MPI; null: one process). Every process walks the same plan and makes
+// each render of it together, as one shared render; the root alone measures the images and
+// reads and writes files, and says what it found (RootDecides) where the plan depends on it.
+class ComparisonPeers {
+ public:
+  virtual ~ComparisonPeers() = default;
+  virtual bool root() const = 0;
+  // One render of the plan with every process (all call it, in the same order, with the same
+  // options). The root's result is whole; the others' hold only their tiles. Throws
+  // ComparisonCancelled on every process when some process was interrupted before or during
+  // it, or the root's image is partial; `what` names the render in that message.
+  virtual RenderResult Render(const Scene& scene, const RenderOptions& options,
+                              const std::string& what) = 0;
+  // Runs `decide` on the root alone and returns its answer (>= 0) on every process. When it
+  // throws on the root, the root rethrows and the other processes throw too (the root reports
+  // it; they exit non-zero without a word).
+  virtual int RootDecides(const std::function<int()>& decide) = 0;
+  void RootStep(const std::function<void()>& step) {
+    RootDecides([&] {
+      step();
+      return 0;
+    });
+  }
+  // This process failed outside the calls above (the command's handler, before it rethrows):
+  // the root tells the others at their next step; elsewhere, or in the middle of a render,
+  // the job ends (MPI_Abort) with `message`. Nothing once the failure was agreed on.
+  virtual void Abandon(const std::string& message) = 0;
+  // The last step: the processes part. Call it after the last render and root step.
+  virtual void Finish() = 0;
+};
+
+// The root's own view: true for one process.
+inline bool IsRootOf(const ComparisonPeers* peers) { return !peers || peers->root(); }
+
+// Renders `options` alone or with `peers`; throws ComparisonCancelled (naming `what`) when
+// the render was interrupted.
+RenderResult RenderForComparison(const Scene& scene, const RenderOptions& options,
+                                 const std::string& what, ComparisonPeers* peers);
+
 struct MethodRun {
   std::string label;  // e.g. "uniform 256", "tum eps 0.05"
   RenderSettings settings;
@@ -62,16 +102,19 @@ std::filesystem::path ReferenceCachePath(const Scene& scene, Effect effect,
                                          const RenderOptions& options);
 
 // Loads the cached reference or renders (and caches) it. `rendered` tells which happened.
-// Throws ComparisonCancelled when the render was cancelled.
+// Throws ComparisonCancelled when the render was cancelled. With `peers` the root decides
+// whether the cache has it (and loads and writes it); the image is empty on the others.
 Image ReferenceImage(const Scene& scene, Effect effect, const ReferenceOptions& reference,
-                     const RenderOptions& options, bool* rendered = nullptr);
+                     const RenderOptions& options, bool* rendered = nullptr,
+                     ComparisonPeers* peers = nullptr);
 
 // Renders each run (same seed and threads as `options`) and compares it with `reference`.
 // `progress(i, n, label)` is called before run i starts. Throws ComparisonCancelled when a
-// run was cancelled.
+// run was cancelled. With `peers` only the root measures (the others' errors stay zero).
 std::vector<MethodResult> CompareMethods(
     const Scene& scene, const std::vector<MethodRun>& runs, const Image& reference,
     const RenderOptions& options,
-    const std::function<void(int, int, const std::string&)>& progress = {});
+    const std::function<void(int, int, const std::string&)>& progress = {},
+    ComparisonPeers* peers = nullptr);
 
 }  // namespace adaptrace
