@@ -125,7 +125,10 @@ void RunCompare(const CompareArguments& args) {
   }();
   if (!root) return;
   if (!args.quiet) {
-    fmt::print(stderr, "adaptrace: {} renders in {}\n", progress.planned(),
+    fmt::print(stderr, "adaptrace: {} renders{} in {}\n", progress.planned(),
+               distributed::Processes() > 1
+                   ? fmt::format(" by {} processes", distributed::Processes())
+                   : std::string(),
                FormatDuration(progress.elapsed()));
     fmt::print("{}", CompareSummaryText(report, job.out));
   }

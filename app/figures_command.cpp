@@ -277,8 +277,11 @@ void RunFigures(const FiguresArguments& args) {
   }
   if (!root) return;
   if (!args.quiet) {
-    fmt::print(stderr, "adaptrace: {} figures, {} renders in {}\n", jobs.size(), progress.planned(),
-               FormatDuration(progress.elapsed()));
+    fmt::print(
+        stderr, "adaptrace: {} figures, {} renders{} in {}\n", jobs.size(), progress.planned(),
+        distributed::Processes() > 1 ? fmt::format(" by {} processes", distributed::Processes())
+                                     : std::string(),
+        FormatDuration(progress.elapsed()));
     fmt::print("adaptrace: wrote {}\n", (out / "index.html").string());
   }
 }
