@@ -20,17 +20,13 @@ using namespace std::chrono_literals;
 using testing::ReadText;
 
 // The report's JSON without what may differ between runs: times (and what is computed
-// from them), threads, and where the reference came from.
+// from them), threads and processes, and where the reference came from.
 nlohmann::json WithoutTimes(nlohmann::json json) {
-  static const std::set<std::string> kVarying = {"time_s",
-                                                 "effect_time_s",
-                                                 "mrays_per_s",
-                                                 "speedup",
-                                                 "equal_error_time_s",
-                                                 "equal_error_speedup",
-                                                 "threads",
-                                                 "cached",
-                                                 "cache_file"};
+  static const std::set<std::string> kVarying = {
+      "time_s",    "effect_time_s",      "mrays_per_s",
+      "speedup",   "equal_error_time_s", "equal_error_speedup",
+      "threads",   "processes",          "cached",
+      "cache_file"};
   if (json.is_object()) {
     for (auto it = json.begin(); it != json.end();)
       if (kVarying.count(it.key()))
@@ -92,6 +88,7 @@ TEST_P(MpiCompare, SameReportAsOneProcess) {
       fmt::format("{} --threads 2 --no-cache --out '{}'", common, (folder / "one").string()),
       folder);
   ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadText(folder / "one" / "results.json"))["processes"], 1);
   // 2 ranks render the reference into the cache, 3 ranks find it there.
   const std::filesystem::path cache = folder / "cache";
   for (int ranks : {2, 3}) {
@@ -105,6 +102,7 @@ TEST_P(MpiCompare, SameReportAsOneProcess) {
     ExpectSameReport(folder / tag, folder / "one", tag);
     const auto json = nlohmann::json::parse(ReadText(folder / tag / "results.json"));
     EXPECT_EQ(json["reference"]["cached"], ranks == 3) << tag;
+    EXPECT_EQ(json["processes"], ranks) << tag;
   }
 }
 

@@ -45,6 +45,7 @@ class MpiComparisonPeers final : public ComparisonPeers {
   ~MpiComparisonPeers() override { StopAlive(); }
 
   bool root() const override { return world_.rank == 0; }
+  int processes() const override { return world_.size; }
 
   RenderResult Render(const Scene& scene, const RenderOptions& options,
                       const std::string& what) override {

@@ -162,6 +162,7 @@ CompareReport RunComparison(const CompareJob& job, const RenderOptions& options,
   report.heatmap_caption = job.heatmap_caption;
   report.plan = job.plan;
   report.threads = options.threads;
+  if (peers) report.processes = peers->processes();
   report.seed = options.seed;
 
   RenderOptions reference_options = options;

@@ -46,7 +46,8 @@ struct CompareReport {
   std::vector<MethodResult> results;  // one per plan.runs, same order
   UniformCurve curve;                 // methods layout: the uniform curve (uniform_curve.h)
   FeatureReference feature;           // hard-case scenes: the feature (feature_error.h)
-  int threads = 0;
+  int threads = 0;                    // per process
+  int processes = 1;                  // that shared every render (under MPI)
   uint64_t seed = 0;
 };
 

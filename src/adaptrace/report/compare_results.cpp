@@ -88,6 +88,7 @@ nlohmann::ordered_json CompareResultsJson(const CompareReport& report) {
   json["width"] = image.width;
   json["height"] = image.height;
   json["threads"] = report.threads;
+  json["processes"] = report.processes;
   json["seed"] = report.seed;
   const CompareReference& ref = report.reference;
   Json reference;

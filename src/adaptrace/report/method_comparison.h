@@ -35,6 +35,7 @@ class ComparisonPeers {
  public:
   virtual ~ComparisonPeers() = default;
   virtual bool root() const = 0;
+  virtual int processes() const = 0;
   // One render of the plan with every process (all call it, in the same order, with the same
   // options). The root's result is whole; the others' hold only their tiles. Throws
   // ComparisonCancelled on every process when some process was interrupted before or during
