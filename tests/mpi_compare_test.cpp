@@ -171,6 +171,37 @@ TEST(MpiCompareFaults, BadInputIsReportedOnceAndEveryRankFails) {
   EXPECT_FALSE(std::filesystem::exists(folder / "out"));
 }
 
+// The root's own failure in the middle of the plan (here: reading the cached reference)
+// reaches every rank: reported once, every rank exits non-zero, no report.
+TEST(MpiCompareFaults, TheRootsFailureMidwayIsReportedOnce) {
+  MPI_TEST_PRECONDITIONS();
+  const auto folder = testing::FreshTestFolder(ADAPTRACE_TEST_OUTPUT);
+  const std::filesystem::path cache = folder / "cache";
+  const std::string common = fmt::format(
+      "compare builtin:fig3 --effect aa --methods uniform --max 4 --reference-rays 4 --width 16 "
+      "--height 12 -q --cache '{}'",
+      cache.string());
+  const testing::CliRun first =
+      testing::RunCli(common + " --out '" + (folder / "first").string() + "'", folder);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  int corrupted = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(cache)) {
+    testing::WriteText(entry.path(), "not an EXR file\n");
+    ++corrupted;
+  }
+  ASSERT_EQ(corrupted, 1);
+  for (int ranks : {2, 3}) {
+    const std::filesystem::path out = folder / fmt::format("np{}", ranks);
+    const testing::CliRun run =
+        testing::RunMpi(ranks, common + " --out '" + out.string() + "'", folder);
+    EXPECT_NE(run.exit_code, 0) << run.err;
+    EXPECT_NE(run.exit_code, 124) << "timed out:\n" << run.err;
+    EXPECT_EQ(testing::Occurrences(run.err, "adaptrace: error: "), 1u) << run.err;
+    EXPECT_NE(run.err.find("reference-"), std::string::npos) << run.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "index.html"));
+  }
+}
+
 // A comparison far longer than the tests wait: a 320x240 reference at 1024 rays.
 std::vector<std::string> LongComparison(int ranks, const std::filesystem::path& out) {
   std::vector<std::string> args = testing::MpirunArguments(ranks);
