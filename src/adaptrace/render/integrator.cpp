@@ -1,5 +1,6 @@
 #include <adaptrace/adaptive/adaptive.h>
 #include <adaptrace/render/dielectric.h>
+#include <adaptrace/render/glossy_auto.h>
 #include <adaptrace/render/glossy_light_sampling.h>
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/light_sample.h>
@@ -304,45 +305,30 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     }
   } lobe_domain{trace, light_samples, lights.has_value()};
   if (glossy.method == Method::kAuto) {
-    // Auto's sample k: lobe sample k and, with MIS, light sample k beside it. The pair's sum
-    // is one estimate of the reflection (S_lobe / n + S_light / n), so pairs are the
-    // samples the error is estimated over. The gate: an emitter in the lobe, or lobe rays
-    // that hit different surfaces (an edge in the reflection that a few rays may all miss
-    // on one side).
-    struct AutoLobe {
-      const decltype(trace)& trace_rays;
-      const decltype(light_samples)& light_rays;
-      bool mis;
-      Rgb reflective;
-      bool emitter_in_lobe;
-      SurfaceGate surfaces;
-      void DrawInto(int begin, int end, BlockedMean& mean) {
-        for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
-          const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
-          Rgb lobe[kMaxSortedLobeSamples], light[kMaxSortedLobeSamples];
-          SurfaceKey keys[kMaxSortedLobeSamples];
-          trace_rays(k0, k1, lobe, keys);
-          if (mis) light_rays(k0, k1, light);
-          for (int k = k0; k < k1; ++k) {
-            mean.Add(reflective * (mis ? lobe[k - k0] + light[k - k0] : lobe[k - k0]));
-            surfaces.Add(keys[k - k0]);
-          }
-        }
+    // Auto's pairs of a lobe and a light sample, checks and gates: glossy_auto.h.
+    const bool mis = lights.has_value();
+    const auto draw = [&](int begin, int end, Rgb* values, SurfaceKey* keys) {
+      for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
+        const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
+        Rgb light[kMaxSortedLobeSamples];
+        trace(k0, k1, values + (k0 - begin), keys + (k0 - begin));
+        if (mis) light_samples(k0, k1, light);
+        for (int k = k0; k < k1; ++k)
+          values[k - begin] =
+              m.reflective * (mis ? values[k - begin] + light[k - k0] : values[k - begin]);
       }
-      bool Gated() const { return emitter_in_lobe || surfaces.Differs(); }
-    } auto_lobe{trace,
-                light_samples,
-                lights.has_value(),
-                m.reflective,
-                EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent),
-                {}};
+    };
+    GlossyAutoDomain<decltype(draw)> domain{
+        draw, EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent), {}};
     AutoSettings stopping = glossy_auto_;
-    if (lights) {  // pairs of rays: half the counts
+    if (settings_.sampler != SampleSequence::kIndependent)
+      stopping.variance_exponent = kGlossyAutoVarianceExponent;
+    if (mis) {  // pairs of rays: half the counts
       stopping.min_samples = std::max(1, stopping.min_samples / 2);
       stopping.max_samples = std::max(1, stopping.max_samples / 2);
       stopping.gated_samples = std::max(stopping.min_samples, stopping.gated_samples / 2);
     }
-    const AutoResult result = Auto(auto_lobe, stopping);
+    const AutoResult result = Auto(domain, stopping);
     BasicEffectCounts<uint32_t>& glossy_counts = counts.effect(Effect::kGlossy);
     glossy_counts.AddPoint(
         static_cast<uint32_t>(result.samples) + (counts.glossy_light_rays - light_rays_before),

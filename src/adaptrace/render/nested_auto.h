@@ -18,8 +18,11 @@ namespace adaptrace {
 // the whole scene in its reflection, and a few samples agree too often across a small
 // feature there: on fig7 at --target-error 1e-5, a minimum of 16 reached a relMSE of 1.2e-5
 // with an estimate 5x too low, a minimum of 64 reached 2.8e-6 with an estimate within 1.5x,
-// for 17% more rays (docs/benchmarks.md, "auto").
-inline constexpr int kGlossyAutoMinSamples = 64;
+// for 17% more rays. With the gate on pairs that all agree (render/glossy_auto.h), 32 is as
+// safe and needs 1.25x fewer rays than 64 at equal error (relMSE 1e-5); 16 still stops
+// points whose 8 pairs disagree a little, with estimates 10x too low (docs/benchmarks.md,
+// "Shadows and glossy auto at equal error").
+inline constexpr int kGlossyAutoMinSamples = 32;
 
 // The fewest camera samples a pixel averages under `settings`: 1 without pixel effects, N
 // for uniform ones, the test's samples for the paper's adaptive pixel methods, the forced

@@ -1,0 +1,91 @@
+// --glossy auto's domain (render/glossy_auto.h) against fake pair values: the gate on pairs
+// that all agree keeps a point sampling past the minimum until a feature its first samples
+// missed can show, pairs that differ stop on the estimate, and every gate only adds samples.
+
+#include <adaptrace/render/glossy_auto.h>
+#include <gtest/gtest.h>
+
+#include <functional>
+
+namespace adaptrace {
+namespace {
+
+// Pair k has value value(k); every lobe ray hits the same surface unless `key_of` says so.
+struct FakePairs {
+  std::function<Rgb(int)> value;
+  std::function<SurfaceKey(int)> key_of = [](int) { return SurfaceKey{true, 0, -1, {0, 1, 0}, 1}; };
+  int drawn = 0;
+  void operator()(int begin, int end, Rgb* values, SurfaceKey* keys) {
+    for (int k = begin; k < end; ++k) {
+      values[k - begin] = value(k);
+      keys[k - begin] = key_of(k);
+    }
+    drawn = end;
+  }
+};
+
+AutoSettings Settings() {
+  AutoSettings s;
+  s.min_samples = 16;
+  s.gated_samples = 64;
+  s.max_samples = 512;
+  s.target_error = 1e-4f;
+  s.variance_exponent = kGlossyAutoVarianceExponent;
+  return s;
+}
+
+TEST(GlossyAuto, ValuesAgreeWithinTheTolerance) {
+  EXPECT_TRUE(GlossyValuesAgree(Rgb(0.0f), Rgb(0.0f)));
+  EXPECT_TRUE(GlossyValuesAgree(Rgb(0.0f), Rgb(1e-25f)));  // a light sample deep in the tail
+  EXPECT_TRUE(GlossyValuesAgree(Rgb(0.5f), Rgb(0.50001f)));
+  EXPECT_FALSE(GlossyValuesAgree(Rgb(0.5f), Rgb(0.501f)));
+  EXPECT_FALSE(GlossyValuesAgree(Rgb(0.0f), Rgb(0.0f, 0.0f, 1e-3f)));
+}
+
+// A lobe that sees black everywhere its first 32 samples went and a bright object at sample
+// 40: the agreeing pairs show no spread, but the gate keeps the point sampling to the floor,
+// where the object shows and the estimate takes over.
+TEST(GlossyAuto, PairsThatAllAgreeSampleToTheGatedFloor) {
+  FakePairs pairs{[](int k) { return k == 40 ? Rgb(2.0f) : Rgb(0.0f); }};
+  GlossyAutoDomain<FakePairs&> domain{pairs, false, {}};
+  const AutoResult result = Auto(domain, Settings());
+  EXPECT_GE(result.samples, 64);
+  EXPECT_GT(result.colour.x, 0.0f);
+  EXPECT_FALSE(domain.agree);
+}
+
+// Truly constant pairs (the black sky) stop at the floor, never beyond it.
+TEST(GlossyAuto, ConstantPairsStopAtTheGatedFloor) {
+  FakePairs pairs{[](int) { return Rgb(0.25f); }};
+  GlossyAutoDomain<FakePairs&> domain{pairs, false, {}};
+  const AutoResult result = Auto(domain, Settings());
+  EXPECT_EQ(result.samples, 64);
+  EXPECT_TRUE(domain.agree);
+  EXPECT_EQ(result.error, 0.0f);
+}
+
+// Pairs that differ a little on one surface, with no emitter in the lobe: the estimate is
+// below the target at the minimum, so the point stops there.
+TEST(GlossyAuto, PairsThatDifferStopOnTheEstimate) {
+  FakePairs pairs{[](int k) { return Rgb(0.3f + 0.001f * static_cast<float>(k % 4)); }};
+  GlossyAutoDomain<FakePairs&> domain{pairs, false, {}};
+  const AutoResult result = Auto(domain, Settings());
+  EXPECT_EQ(result.samples, 16);
+  EXPECT_FALSE(domain.agree);
+  EXPECT_LT(result.error, 1e-4f);
+}
+
+// The same pairs with an emitter in the lobe, or with lobe rays on two surfaces, sample to
+// the floor: the gates only add samples.
+TEST(GlossyAuto, EmitterAndSurfaceGatesRaiseTheFloor) {
+  const auto value = [](int k) { return Rgb(0.3f + 0.001f * static_cast<float>(k % 4)); };
+  FakePairs lit{value};
+  GlossyAutoDomain<FakePairs&> emitter{lit, true, {}};
+  EXPECT_EQ(Auto(emitter, Settings()).samples, 64);
+  FakePairs edge{value, [](int k) { return SurfaceKey{true, k == 3 ? 1 : 0, -1, {0, 1, 0}, 1}; }};
+  GlossyAutoDomain<FakePairs&> surfaces{edge, false, {}};
+  EXPECT_EQ(Auto(surfaces, Settings()).samples, 64);
+}
+
+}  // namespace
+}  // namespace adaptrace
