@@ -201,8 +201,16 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   // Triangle lights too, unless there are so many that direct light picks among them.
   static const std::vector<TriangleLightGeometry> kNoTriangles;
   const auto& triangles = direct_.PicksTriangleLights() ? kNoTriangles : direct_.triangle_lights();
-  if (settings_.glossy_mis && glossy.rays >= 2 &&
-      !(direct_.light_corners().empty() && triangles.empty() && !direct_.environment())) {
+  // Auto samples the lobe alone where no light can add to it (lobe_gate.h): light samples
+  // there cost their sampling and shadow rays and add nothing the lobe's misses.
+  const bool lobe_only = glossy.method == Method::kAuto && triangles.empty() &&
+                         !direct_.environment() &&
+                         !EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror,
+                                        lobe.exponent, kLobeOnlyDensity);
+  const bool pairs =
+      settings_.glossy_mis && glossy.rays >= 2 &&
+      !(direct_.light_corners().empty() && triangles.empty() && !direct_.environment());
+  if (pairs && !lobe_only) {
     lights.emplace(scene_.description().quad_lights, direct_.light_corners(), triangles, sp,
                    face_normal, lobe.mirror, lobe.exponent, direct_.light_sampling(),
                    direct_.environment());
@@ -318,12 +326,16 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
               m.reflective * (mis ? values[k - begin] + light[k - k0] : values[k - begin]);
       }
     };
+    // (lobe_only: no light reaches even the wider lobe, so none is in the gate's.)
     GlossyAutoDomain<decltype(draw)> domain{
-        draw, EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent), {}};
+        draw,
+        !lobe_only && EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent),
+        {}};
     AutoSettings stopping = glossy_auto_;
     if (settings_.sampler != SampleSequence::kIndependent)
       stopping.variance_exponent = kGlossyAutoVarianceExponent;
-    if (mis) {  // pairs of rays: half the counts
+    // Pairs of rays (or lobe samples where pairs would be): half the counts.
+    if (mis || (lobe_only && pairs)) {
       stopping.min_samples = std::max(1, stopping.min_samples / 2);
       stopping.max_samples = std::max(1, stopping.max_samples / 2);
       stopping.gated_samples = std::max(stopping.min_samples, stopping.gated_samples / 2);

@@ -6,10 +6,9 @@
 namespace adaptrace {
 
 bool EmitterInLobe(const std::vector<QuadLightCorners>& lights, const Vec3& point,
-                   const Vec3& mirror, float exponent) {
+                   const Vec3& mirror, float exponent, float density) {
   // cos^n(theta) >= density  <=>  theta <= acos(density^(1/n)): the lobe's cone.
-  const float lobe_angle =
-      std::acos(std::clamp(std::pow(kLobeGateDensity, 1.0f / exponent), 0.0f, 1.0f));
+  const float lobe_angle = std::acos(std::clamp(std::pow(density, 1.0f / exponent), 0.0f, 1.0f));
   for (const QuadLightCorners& light : lights) {
     Vec3 centre(0.0f);
     for (int i = 0; i < 4; ++i) centre = centre + light.corner(i) * 0.25f;
