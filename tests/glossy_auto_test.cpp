@@ -89,3 +89,34 @@ TEST(GlossyAuto, EmitterAndSurfaceGatesRaiseTheFloor) {
 
 }  // namespace
 }  // namespace adaptrace
+
+namespace adaptrace {
+namespace {
+
+// The forced minimum falls with sqrt(target) down to kGlossyAutoFewestSamples and never
+// rises above the nested one; the gated floor stays 4 times it, within the nested floor.
+TEST(GlossyAuto, MinimumFallsWithTheSquareRootOfTheTarget) {
+  const auto scaled = [](float target) {
+    AutoSettings s;
+    s.min_samples = 16, s.gated_samples = 64, s.max_samples = 512, s.target_error = target;
+    ScaleGlossyAutoMinimum(s);
+    return s;
+  };
+  EXPECT_EQ(scaled(1e-5f).min_samples, 16);  // 0.1 / sqrt(1e-5) = 32: the nested 16
+  EXPECT_EQ(scaled(1e-5f).gated_samples, 64);
+  EXPECT_EQ(scaled(1e-4f).min_samples, 16);  // 10
+  EXPECT_EQ(scaled(3e-4f).min_samples, 8);   // 5.8
+  EXPECT_EQ(scaled(3e-4f).gated_samples, 32);
+  EXPECT_EQ(scaled(1e-3f).min_samples, 4);  // 3.2
+  EXPECT_EQ(scaled(1e-1f).min_samples, 4);  // never below the fewest
+  EXPECT_EQ(scaled(1e-1f).gated_samples, 16);
+  EXPECT_EQ(scaled(0.0f).min_samples, 16);  // no target: the nested minimum
+  AutoSettings few;
+  few.min_samples = 2, few.gated_samples = 2, few.max_samples = 2, few.target_error = 1e-1f;
+  ScaleGlossyAutoMinimum(few);
+  EXPECT_EQ(few.min_samples, 2);
+  EXPECT_EQ(few.gated_samples, 2);
+}
+
+}  // namespace
+}  // namespace adaptrace

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace adaptrace {
 
@@ -27,6 +28,26 @@ namespace adaptrace {
 // targets 1e-3 to 3e-6, 160x120); with 1.25 it is 1.05x-1.15x, for the same rays at equal
 // error (docs/benchmarks.md, "Shadows and glossy auto at equal error").
 inline constexpr float kGlossyAutoVarianceExponent = 1.25f;
+
+// A looser target needs fewer samples before the estimate may stop a point: n samples
+// that agree can miss a feature of about 1/n of the lobe, an error of about (dL / n)^2
+// relative, which falls below a target T once n >= kGlossyAutoMinScale / sqrt(T). So the
+// forced minimum is that (a power of two, at least kGlossyAutoFewestSamples), never above
+// the nested one (kGlossyAutoMinSamples: 16 pairs, reached at T = 4e-5), and the gated
+// floor stays 4 times it. On fig7 this took auto from a loosest relMSE of 3.8e-5 (at any
+// target) to 1.9e-4, at 1.8x fewer rays than uniform at relMSE 1e-4 (was 1.1x,
+// extrapolated), with the estimate 0.74x-1.2x of the achieved relMSE.
+inline constexpr float kGlossyAutoMinScale = 0.1f;
+inline constexpr int kGlossyAutoFewestSamples = 4;
+inline void ScaleGlossyAutoMinimum(AutoSettings& s) {
+  if (!(s.target_error > 0)) return;
+  const float wanted = kGlossyAutoMinScale / std::sqrt(s.target_error);
+  int n = std::min(kGlossyAutoFewestSamples, s.min_samples);
+  while (n < wanted && n < s.min_samples) n *= 2;
+  n = std::min(n, s.min_samples);
+  s.gated_samples = std::max(n, std::min(s.gated_samples, 4 * n));
+  s.min_samples = n;
+}
 
 // Whether two pair values agree: within 1e-4 of the first's largest channel, or 1e-6
 // absolute (a light sample deep in the lobe's tail adds 1e-25: no evidence of anything).

@@ -340,6 +340,7 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
       stopping.max_samples = std::max(1, stopping.max_samples / 2);
       stopping.gated_samples = std::max(stopping.min_samples, stopping.gated_samples / 2);
     }
+    ScaleGlossyAutoMinimum(stopping);
     const AutoResult result = Auto(domain, stopping);
     BasicEffectCounts<uint32_t>& glossy_counts = counts.effect(Effect::kGlossy);
     glossy_counts.AddPoint(
