@@ -1,11 +1,15 @@
 // --glossy auto's domain (render/glossy_auto.h) against fake pair values: the gate on pairs
 // that all agree keeps a point sampling past the minimum until a feature its first samples
-// missed can show, pairs that differ stop on the estimate, and every gate only adds samples.
+// missed can show, pairs that differ stop on the estimate, every gate only adds samples; the
+// minimum's scaling with the target; and the lobe test (lobe_gate.h) at both densities.
 
 #include <adaptrace/render/glossy_auto.h>
+#include <adaptrace/render/lobe_gate.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <vector>
 
 namespace adaptrace {
 namespace {
@@ -87,12 +91,6 @@ TEST(GlossyAuto, EmitterAndSurfaceGatesRaiseTheFloor) {
   EXPECT_EQ(Auto(surfaces, Settings()).samples, 64);
 }
 
-}  // namespace
-}  // namespace adaptrace
-
-namespace adaptrace {
-namespace {
-
 // The forced minimum falls with sqrt(target) down to kGlossyAutoFewestSamples and never
 // rises above the nested one; the gated floor stays 4 times it, within the nested floor.
 TEST(GlossyAuto, MinimumFallsWithTheSquareRootOfTheTarget) {
@@ -116,6 +114,33 @@ TEST(GlossyAuto, MinimumFallsWithTheSquareRootOfTheTarget) {
   ScaleGlossyAutoMinimum(few);
   EXPECT_EQ(few.min_samples, 2);
   EXPECT_EQ(few.gated_samples, 2);
+}
+
+// A 0.1 x 0.1 light 5 above the origin, facing down; the lobe's axis tilted by `degrees`
+// from straight up. Exponent 87 (roughness 0.15): the lobe down to 1e-3 of its peak is
+// 22.6 degrees wide, down to 1e-6 31.4 degrees; the light's own radius is 0.8 degrees.
+bool SeesLight(float degrees, float density) {
+  const std::vector<QuadLightCorners> lights = {
+      QuadLightCorners(QuadLight{{-0.05f, 5, -0.05f}, {0.1f, 0, 0}, {0, 0, 0.1f}, Rgb(10.0f)})};
+  const float a = degrees * kPi / 180;
+  return EmitterInLobe(lights, Vec3(0.0f), {std::sin(a), std::cos(a), 0}, 87, density);
+}
+
+TEST(LobeGate, EmitterInLobeDownToTheGivenDensity) {
+  EXPECT_TRUE(SeesLight(0, kLobeGateDensity));
+  EXPECT_TRUE(SeesLight(21, kLobeGateDensity));
+  EXPECT_FALSE(SeesLight(27, kLobeGateDensity));
+  EXPECT_TRUE(SeesLight(27, kLobeOnlyDensity));  // the wider lobe: no lobe-only sampling
+  EXPECT_TRUE(SeesLight(31, kLobeOnlyDensity));
+  EXPECT_FALSE(SeesLight(34, kLobeOnlyDensity));
+  EXPECT_FALSE(SeesLight(180, kLobeOnlyDensity));
+}
+
+TEST(LobeGate, ALightsBackIsNotInTheLobe) {
+  const std::vector<QuadLightCorners> lights = {
+      QuadLightCorners(QuadLight{{-0.05f, 5, -0.05f}, {0.1f, 0, 0}, {0, 0, 0.1f}, Rgb(10.0f)})};
+  EXPECT_FALSE(EmitterInLobe(lights, {0, 10, 0}, {0, -1, 0}, 87, kLobeOnlyDensity));
+  EXPECT_TRUE(EmitterInLobe(lights, {0, 0, 0}, {0, 1, 0}, 87, kLobeOnlyDensity));
 }
 
 }  // namespace
