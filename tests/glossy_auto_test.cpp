@@ -143,5 +143,18 @@ TEST(LobeGate, ALightsBackIsNotInTheLobe) {
   EXPECT_TRUE(EmitterInLobe(lights, {0, 0, 0}, {0, 1, 0}, 87, kLobeOnlyDensity));
 }
 
+// A maximum that is no power of two times the first count (glossy rays 200: 100 pairs, after
+// 64): the last step's samples stay within the blocks, and the mean is the samples' mean
+// (it was 1.04 for samples of 1, the rest having run into the running total).
+TEST(GlossyAuto, ACappedLastStepKeepsTheMean) {
+  FakePairs pairs{[](int) { return Rgb(1.0f); }};
+  GlossyAutoDomain<FakePairs&> domain{pairs, true, {}};  // gated: on to the maximum
+  AutoSettings s = Settings();
+  s.max_samples = 100, s.gated_samples = 100;
+  const AutoResult result = Auto(domain, s);
+  EXPECT_EQ(result.samples, 100);
+  EXPECT_EQ(result.colour.x, 1.0f);
+}
+
 }  // namespace
 }  // namespace adaptrace

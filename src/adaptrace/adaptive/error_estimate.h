@@ -51,7 +51,11 @@ class BlockedMean {
     target_ = target;
   }
   void Add(const Rgb& value) {
-    const int block = target_ <= kBlocks ? count_ : count_ / (target_ / kBlocks);
+    // A last step capped at a maximum that is no power of two times the first count (100
+    // after 64) would run past the blocks: its rest goes into the last one (whose mean, and
+    // so the estimate at that maximum, then errs high).
+    const int block =
+        target_ <= kBlocks ? count_ : std::min(count_ / (target_ / kBlocks), kBlocks - 1);
     blocks_[block] += value;
     total_ += value;
     ++count_;
