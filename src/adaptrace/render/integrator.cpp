@@ -1,5 +1,6 @@
 #include <adaptrace/adaptive/adaptive.h>
 #include <adaptrace/render/dielectric.h>
+#include <adaptrace/render/glossy_auto.h>
 #include <adaptrace/render/glossy_light_sampling.h>
 #include <adaptrace/render/integrator.h>
 #include <adaptrace/render/light_sample.h>
@@ -200,8 +201,16 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
   // Triangle lights too, unless there are so many that direct light picks among them.
   static const std::vector<TriangleLightGeometry> kNoTriangles;
   const auto& triangles = direct_.PicksTriangleLights() ? kNoTriangles : direct_.triangle_lights();
-  if (settings_.glossy_mis && glossy.rays >= 2 &&
-      !(direct_.light_corners().empty() && triangles.empty() && !direct_.environment())) {
+  // Auto samples the lobe alone where no light can add to it (lobe_gate.h): light samples
+  // there cost their sampling and shadow rays and add nothing the lobe's misses.
+  const bool lobe_only = glossy.method == Method::kAuto && triangles.empty() &&
+                         !direct_.environment() &&
+                         !EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror,
+                                        lobe.exponent, kLobeOnlyDensity);
+  const bool pairs =
+      settings_.glossy_mis && glossy.rays >= 2 &&
+      !(direct_.light_corners().empty() && triangles.empty() && !direct_.environment());
+  if (pairs && !lobe_only) {
     lights.emplace(scene_.description().quad_lights, direct_.light_corners(), triangles, sp,
                    face_normal, lobe.mirror, lobe.exponent, direct_.light_sampling(),
                    direct_.environment());
@@ -304,45 +313,35 @@ Rgb Integrator::Glossy(const Ray& ray, const ShadingPoint& sp, const Vec3& face_
     }
   } lobe_domain{trace, light_samples, lights.has_value()};
   if (glossy.method == Method::kAuto) {
-    // Auto's sample k: lobe sample k and, with MIS, light sample k beside it. The pair's sum
-    // is one estimate of the reflection (S_lobe / n + S_light / n), so pairs are the
-    // samples the error is estimated over. The gate: an emitter in the lobe, or lobe rays
-    // that hit different surfaces (an edge in the reflection that a few rays may all miss
-    // on one side).
-    struct AutoLobe {
-      const decltype(trace)& trace_rays;
-      const decltype(light_samples)& light_rays;
-      bool mis;
-      Rgb reflective;
-      bool emitter_in_lobe;
-      SurfaceGate surfaces;
-      void DrawInto(int begin, int end, BlockedMean& mean) {
-        for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
-          const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
-          Rgb lobe[kMaxSortedLobeSamples], light[kMaxSortedLobeSamples];
-          SurfaceKey keys[kMaxSortedLobeSamples];
-          trace_rays(k0, k1, lobe, keys);
-          if (mis) light_rays(k0, k1, light);
-          for (int k = k0; k < k1; ++k) {
-            mean.Add(reflective * (mis ? lobe[k - k0] + light[k - k0] : lobe[k - k0]));
-            surfaces.Add(keys[k - k0]);
-          }
-        }
+    // Auto's pairs of a lobe and a light sample, checks and gates: glossy_auto.h.
+    const bool mis = lights.has_value();
+    const auto draw = [&](int begin, int end, Rgb* values, SurfaceKey* keys) {
+      for (int k0 = begin; k0 < end; k0 += kMaxSortedLobeSamples) {
+        const int k1 = std::min(end, k0 + kMaxSortedLobeSamples);
+        Rgb light[kMaxSortedLobeSamples];
+        trace(k0, k1, values + (k0 - begin), keys + (k0 - begin));
+        if (mis) light_samples(k0, k1, light);
+        for (int k = k0; k < k1; ++k)
+          values[k - begin] =
+              m.reflective * (mis ? values[k - begin] + light[k - k0] : values[k - begin]);
       }
-      bool Gated() const { return emitter_in_lobe || surfaces.Differs(); }
-    } auto_lobe{trace,
-                light_samples,
-                lights.has_value(),
-                m.reflective,
-                EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent),
-                {}};
+    };
+    // (lobe_only: no light reaches even the wider lobe, so none is in the gate's.)
+    GlossyAutoDomain<decltype(draw)> domain{
+        draw,
+        !lobe_only && EmitterInLobe(direct_.light_corners(), sp.point, lobe.mirror, lobe.exponent),
+        {}};
     AutoSettings stopping = glossy_auto_;
-    if (lights) {  // pairs of rays: half the counts
+    if (settings_.sampler != SampleSequence::kIndependent)
+      stopping.variance_exponent = kGlossyAutoVarianceExponent;
+    // Pairs of rays (or lobe samples where pairs would be): half the counts.
+    if (mis || (lobe_only && pairs)) {
       stopping.min_samples = std::max(1, stopping.min_samples / 2);
       stopping.max_samples = std::max(1, stopping.max_samples / 2);
       stopping.gated_samples = std::max(stopping.min_samples, stopping.gated_samples / 2);
     }
-    const AutoResult result = Auto(auto_lobe, stopping);
+    ScaleGlossyAutoMinimum(stopping);
+    const AutoResult result = Auto(domain, stopping);
     BasicEffectCounts<uint32_t>& glossy_counts = counts.effect(Effect::kGlossy);
     glossy_counts.AddPoint(
         static_cast<uint32_t>(result.samples) + (counts.glossy_light_rays - light_rays_before),
