@@ -130,5 +130,118 @@ TEST(LightVolume, AcceleratorCertifiesOnlyPointsThatNothingShades) {
   EXPECT_FALSE(may_block(Vec3(-5, 0, -5)));
 }
 
+// A random pyramid: an apex anywhere in a box, a random planar quad light (a rectangle of
+// random orientation and size) in front of it, and the apex's "surface" normal pointing
+// at the light.
+LightPyramid RandomPyramid(const RandomStream& r) {
+  const Vec3 apex(r.Uniform(0) * 6 - 3, r.Uniform(1) * 6 - 3, r.Uniform(2) * 6 - 3);
+  const Vec3 centre =
+      apex + Vec3(r.Uniform(3) - 0.5f, r.Uniform(4) - 0.5f, r.Uniform(5) - 0.5f) * 8;
+  const Vec3 u = Normalize(Vec3(r.Uniform(6) - 0.5f, r.Uniform(7) - 0.5f, r.Uniform(8) - 0.5f));
+  const Vec3 v = Normalize(Cross(u, centre - apex));
+  const float a = 0.05f + r.Uniform(9) * 2, b = 0.05f + r.Uniform(10) * 2;
+  const std::array<Vec3, 4> light = {centre - u * a - v * b, centre + u * a - v * b,
+                                     centre + u * a + v * b, centre - u * a + v * b};
+  return MakeLightPyramid(apex, Normalize(centre - apex), light, 1.0f - 1e-4f);
+}
+
+// BoxMayTouch is a filter before the exact tests: a box it rules out must hold nothing the
+// exact tests would call touching, so every random triangle and sphere near random
+// pyramids that they call touching has its bounding box called touching too. The tester's
+// answers are the free functions' (same arithmetic, worked out once).
+TEST(LightVolume, BoxFilterNeverRulesOutWhatTheExactTestsKeep) {
+  const RandomStream random(7);
+  int touching = 0, ruled_out = 0;
+  for (uint64_t i = 0; i < 300; ++i) {
+    const RandomStream rp = random.Child(i);
+    const LightPyramid p = RandomPyramid(rp);
+    const PyramidTester tester(p);
+    for (uint64_t k = 0; k < 100; ++k) {
+      const RandomStream r = rp.Child(1000 + k);
+      // Around the pyramid: between the apex and the light, spread by up to its size.
+      const float s = r.Uniform(0);
+      const Vec3 along = p.apex + ((p.corners[0] + p.corners[2]) * 0.5f - p.apex) * s;
+      const Vec3 centre =
+          along + Vec3(r.Uniform(1) - 0.5f, r.Uniform(2) - 0.5f, r.Uniform(3) - 0.5f) * 3;
+      const float size = 0.01f + r.Uniform(4) * r.Uniform(5) * 2;
+      Vec3 t[4];
+      for (int c = 0; c < 3; ++c)
+        t[c] = centre + Vec3(r.Uniform(6 + 3 * c) - 0.5f, r.Uniform(7 + 3 * c) - 0.5f,
+                             r.Uniform(8 + 3 * c) - 0.5f) *
+                            size;
+      t[3] = t[2] + (t[0] - t[1]);  // a parallelogram's fourth corner
+      for (const int count : {3, 4}) {
+        const bool touch = tester.PolygonMayTouch(t, count);
+        ASSERT_EQ(touch, PolygonMayTouch(p, t, count));
+        Vec3 lo = t[0], hi = t[0];
+        for (int c = 1; c < count; ++c) lo = Min(lo, t[c]), hi = Max(hi, t[c]);
+        const bool box = tester.BoxMayTouch(lo, hi);
+        touching += touch;
+        ruled_out += !box;
+        if (touch) {
+          EXPECT_TRUE(box) << "pyramid " << i << ", polygon " << k;
+        }
+      }
+      const float radius = size * 0.5f;
+      const bool touch = tester.SphereMayTouch(centre, radius);
+      ASSERT_EQ(touch, SphereMayTouch(p, centre, radius));
+      const bool box = tester.BoxMayTouch(centre - Vec3(radius), centre + Vec3(radius));
+      if (touch) {
+        EXPECT_TRUE(box) << "pyramid " << i << ", sphere " << k;
+      }
+    }
+  }
+  EXPECT_GT(touching, 3000);  // both kinds of answer are common
+  EXPECT_GT(ruled_out, 20000);
+}
+
+// Through the accelerator's BoxTree: with many triangles (a mesh) near a light, MayBlock
+// says what testing every triangle one by one says, for points all over the floor.
+TEST(LightVolume, MayBlockOverATreeAgreesWithTestingEveryPrimitive) {
+  SceneDescription scene;
+  scene.materials.push_back({});
+  scene.quads.push_back({Vec3(-10, 0, 10), Vec3(20, 0, 0), Vec3(0, 0, -20), 0});
+  scene.quad_lights.push_back({Vec3(-0.5f, 4, -0.5f), Vec3(1, 0, 0), Vec3(0, 0, 1), Rgb(1.0f)});
+  TriangleMesh mesh;
+  mesh.source = "specks";
+  const RandomStream random(11);
+  for (uint32_t i = 0; i < 400; ++i) {  // small triangles scattered over the space below
+    const RandomStream r = random.Child(i);
+    const Vec3 c(r.Uniform(0) * 12 - 6, 0.2f + r.Uniform(1) * 3.6f, r.Uniform(2) * 12 - 6);
+    for (int k = 0; k < 3; ++k)
+      mesh.positions.push_back(c + Vec3(r.Uniform(3 + 3 * k) - 0.5f, r.Uniform(4 + 3 * k) - 0.5f,
+                                        r.Uniform(5 + 3 * k) - 0.5f) *
+                                       0.05f);
+    mesh.triangles.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+  }
+  scene.meshes.push_back(mesh);
+  scene.spheres.push_back({Vec3(2, 1, 2), 0.3f, 0, Vec3(0.0f)});
+  const Accelerator accelerator(scene);
+  int blocked = 0, certified = 0;
+  for (uint64_t k = 0; k < 400; ++k) {
+    const Vec2 st = random.Child(5000 + k).Uniform2D(0);
+    const Vec3 point(st.x * 16 - 8, 0, st.y * 16 - 8);
+    const LightPyramid p = MakeLightPyramid(point + kUp * 2e-5f, kUp, kLight, 1.0f - 1e-4f);
+    const PyramidTester tester(p);
+    int touching = 0;
+    for (const auto& tri : mesh.triangles) {
+      const Vec3 v[3] = {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]};
+      touching += tester.PolygonMayTouch(v, 3);
+    }
+    touching += tester.SphereMayTouch(scene.spheres[0].center, scene.spheres[0].radius);
+    const bool may_block = accelerator.MayBlock(p, 0, 0);
+    if (touching > 0) {
+      EXPECT_TRUE(may_block) << "point " << k;
+    }
+    // Without any primitive near (the floor is behind the surface), it certifies.
+    if (touching == 0) {
+      EXPECT_FALSE(may_block) << "point " << k;
+    }
+    blocked += touching > 0, certified += !may_block;
+  }
+  EXPECT_GT(blocked, 50);
+  EXPECT_GT(certified, 50);
+}
+
 }  // namespace
 }  // namespace adaptrace

@@ -1,4 +1,5 @@
 #include <adaptrace/accel/accelerator.h>
+#include <adaptrace/accel/box_tree.h>
 #include <adaptrace/accel/light_volume.h>
 #include <adaptrace/packets/simd_lanes.h>
 #include <embree3/rtcore.h>
@@ -7,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -91,7 +93,6 @@ struct Accelerator::Impl {
         shutter_length(s.camera.shutter_close - s.camera.shutter_open) {}
 
   ~Impl() {
-    if (sphere_scene) rtcReleaseScene(sphere_scene);
     if (rtc_scene) rtcReleaseScene(rtc_scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -231,60 +232,19 @@ struct Accelerator::Impl {
     Attach(geometry, std::move(record));
   }
 
-  // Volume queries (MayBlock). Point queries skip Embree's spheres (a point geometry), so
-  // the spheres go into a scene of their own, as user geometry with bounds, built at the
-  // first query: renders that never ask do not pay for it.
-  RTCScene sphere_scene = nullptr;
-  std::once_flag sphere_scene_built;
-  std::vector<int> sphere_scene_index;  // its primID -> SceneDescription::spheres index
+  // Volume queries (MayBlock): every primitive (spheres, quads and their lights, meshes,
+  // triangle lights) in a BoxTree of its bounds over the whole shutter, built at the first
+  // query: renders that never ask do not pay for it.
+  struct VolumeItem {
+    uint32_t geom, prim;
+  };
+  BoxTree volume_tree;
+  std::vector<VolumeItem> volume_items;
+  std::once_flag volume_tree_built;
 
   // Sphere k's centre at shutter fraction `time`.
   Vec3 SphereCentre(const Sphere& s, float time) const {
     return s.center + s.velocity * (shutter_open + shutter_length * time);
-  }
-
-  void BuildSphereScene() {
-    sphere_scene = rtcNewScene(device);
-    for (size_t i = 0; i < scene.spheres.size(); ++i) sphere_scene_index.push_back(int(i));
-    if (!sphere_scene_index.empty()) {
-      RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-      rtcSetGeometryUserPrimitiveCount(geometry, sphere_scene_index.size());
-      rtcSetGeometryTimeStepCount(geometry, 2);  // static spheres have equal bounds at both
-      rtcSetGeometryUserData(geometry, this);
-      rtcSetGeometryBoundsFunction(
-          geometry,
-          [](const RTCBoundsFunctionArguments* args) {
-            const auto* self = static_cast<const Impl*>(args->geometryUserPtr);
-            const Sphere& s = self->scene.spheres[self->sphere_scene_index[args->primID]];
-            const Vec3 c = self->SphereCentre(s, static_cast<float>(args->timeStep));
-            const float r = s.radius * 1.0001f + 1e-6f * MaxAbsComponent(c);
-            *args->bounds_o = {c.x - r, c.y - r, c.z - r, 0, c.x + r, c.y + r, c.z + r, 0};
-          },
-          nullptr);
-      rtcCommitGeometry(geometry);
-      rtcAttachGeometry(sphere_scene, geometry);
-      rtcReleaseGeometry(geometry);
-    }
-    rtcCommitScene(sphere_scene);
-  }
-
-  // What a volume query carries through Embree's callbacks.
-  struct VolumeQuery {
-    const Impl* impl;
-    const LightPyramid* pyramid;
-    float time;
-    int light;
-    int tested = 0;
-    bool may_block = false;
-  };
-  // More primitives than this near the pyramid: give up and call it blocked (sampling is
-  // then the safe answer, and the query's cost stays bounded in big scenes).
-  static constexpr int kMaxTestedPrimitives = 48;
-
-  static bool Stop(RTCPointQueryFunctionArguments* args, VolumeQuery& q) {
-    q.may_block = true;
-    args->query->radius = 0;  // nothing further is visited
-    return true;
   }
 
   // Vertex `index` of a quad or mesh geometry at shutter fraction `time`.
@@ -296,43 +256,85 @@ struct Accelerator::Impl {
     return a + (Vec3(v1[0], v1[1], v1[2]) - a) * time;
   }
 
-  static bool PrimitiveQuery(RTCPointQueryFunctionArguments* args) {
-    auto& q = *static_cast<VolumeQuery*>(args->userPtr);
-    if (q.may_block) return false;
-    const GeometryRecord& record = q.impl->records[args->geomID];
-    Vec3 v[4];
-    int count = 0;
-    if (record.kind == GeometryKind::kQuads) {
-      if (record.quad_light[args->primID] == q.light) return false;  // the light itself
-      for (unsigned c = 0; c < 4; ++c) v[c] = VertexAt(record, 4 * args->primID + c, q.time);
-      count = 4;
-    } else if (record.kind == GeometryKind::kMesh) {
-      const auto& tri = q.impl->scene.meshes[record.mesh_index].triangles[args->primID];
-      for (int c = 0; c < 3; ++c) v[c] = VertexAt(record, tri[c], q.time);
-      count = 3;
-    } else if (record.kind == GeometryKind::kTriangleLights) {
-      const int light = record.first_light + static_cast<int>(args->primID);
-      if (light == q.light) return false;  // the light itself
-      const auto& tri = q.impl->scene.triangle_lights[args->primID].vertices;
-      for (int c = 0; c < 3; ++c) v[c] = tri[c];
-      count = 3;
-    } else {
-      return false;  // spheres: the sphere scene's query
+  // The polygon of item (geom, prim) at `time` into v (its vertex count), or 0 for a sphere.
+  int PolygonAt(const GeometryRecord& record, unsigned prim, float time, Vec3* v) const {
+    switch (record.kind) {
+      case GeometryKind::kQuads:
+        for (unsigned c = 0; c < 4; ++c) v[c] = VertexAt(record, 4 * prim + c, time);
+        return 4;
+      case GeometryKind::kMesh: {
+        const auto& tri = scene.meshes[record.mesh_index].triangles[prim];
+        for (int c = 0; c < 3; ++c) v[c] = VertexAt(record, tri[c], time);
+        return 3;
+      }
+      case GeometryKind::kTriangleLights:
+        for (int c = 0; c < 3; ++c) v[c] = scene.triangle_lights[prim].vertices[c];
+        return 3;
+      case GeometryKind::kSpheres:
+        break;
     }
-    if (++q.tested > kMaxTestedPrimitives || PolygonMayTouch(*q.pyramid, v, count))
-      return Stop(args, q);
-    return false;
+    return 0;
   }
 
-  static bool SphereQuery(RTCPointQueryFunctionArguments* args) {
-    auto& q = *static_cast<VolumeQuery*>(args->userPtr);
-    if (q.may_block) return false;
-    const Sphere& s = q.impl->scene.spheres[q.impl->sphere_scene_index[args->primID]];
-    if (++q.tested > kMaxTestedPrimitives ||
-        SphereMayTouch(*q.pyramid, q.impl->SphereCentre(s, q.time), s.radius))
-      return Stop(args, q);
-    return false;
+  // The light index of a primitive that is a light, else -1.
+  static int LightOf(const GeometryRecord& record, unsigned prim) {
+    if (record.kind == GeometryKind::kQuads) return record.quad_light[prim];
+    if (record.kind == GeometryKind::kTriangleLights)
+      return record.first_light + static_cast<int>(prim);
+    return -1;
   }
+
+  void BuildVolumeTree() {
+    std::vector<Box> boxes;
+    for (size_t g = 0; g < records.size(); ++g) {
+      const GeometryRecord& record = records[g];
+      size_t count = 0;
+      switch (record.kind) {
+        case GeometryKind::kSpheres:
+          count = record.sphere_index.size();
+          break;
+        case GeometryKind::kQuads:
+          count = record.quad_normal.size();
+          break;
+        case GeometryKind::kMesh:
+          count = scene.meshes[record.mesh_index].triangles.size();
+          break;
+        case GeometryKind::kTriangleLights:
+          count = scene.triangle_lights.size();
+          break;
+      }
+      for (size_t k = 0; k < count; ++k) {
+        const unsigned prim = static_cast<unsigned>(k);
+        Box box{Vec3(std::numeric_limits<float>::infinity()),
+                Vec3(-std::numeric_limits<float>::infinity())};
+        // The bounds at both ends of the shutter hold every time between (linear motion);
+        // a little more for the rounding of the positions in between.
+        for (const float time : {0.0f, 1.0f}) {
+          if (record.kind == GeometryKind::kSpheres) {
+            const Sphere& s = scene.spheres[record.sphere_index[k]];
+            const Vec3 c = SphereCentre(s, time);
+            const float r = s.radius * 1.0001f + 1e-6f * MaxAbsComponent(c);
+            box.lo = Min(box.lo, c - Vec3(r)), box.hi = Max(box.hi, c + Vec3(r));
+            continue;
+          }
+          Vec3 v[4];
+          const int n = PolygonAt(record, prim, time, v);
+          for (int i = 0; i < n; ++i) box.lo = Min(box.lo, v[i]), box.hi = Max(box.hi, v[i]);
+        }
+        if (record.moving) {
+          const float pad = 1e-6f * std::max(MaxAbsComponent(box.lo), MaxAbsComponent(box.hi));
+          box.lo = box.lo - Vec3(pad), box.hi = box.hi + Vec3(pad);
+        }
+        boxes.push_back(box);
+        volume_items.push_back({static_cast<uint32_t>(g), prim});
+      }
+    }
+    volume_tree.Build(boxes);
+  }
+
+  // More primitives than this near the pyramid: give up and call it blocked (sampling is
+  // then the safe answer, and the query's cost stays bounded in big scenes).
+  static constexpr int kMaxTestedPrimitives = 48;
 
   // Triangle lights: static, visible emitters like the quad lights; their hits' light index
   // follows the quad lights' (SurfaceHit::light).
@@ -526,21 +528,24 @@ bool Accelerator::Occluded(const Ray& ray) const {
 
 bool Accelerator::MayBlock(const LightPyramid& pyramid, float time, int light) const {
   Impl& m = *impl_;
-  const BoundingSphere bounds = PyramidBounds(pyramid);
-  Impl::VolumeQuery state{&m, &pyramid, time, light};
-  const auto query = [&](RTCScene scene, RTCPointQueryFunction function) {
-    alignas(16) RTCPointQuery q;
-    q.x = bounds.centre.x, q.y = bounds.centre.y, q.z = bounds.centre.z;
-    q.radius = bounds.radius, q.time = time;
-    RTCPointQueryContext context;
-    rtcInitPointQueryContext(&context);
-    rtcPointQuery(scene, &q, &context, function, &state);
-  };
-  query(m.rtc_scene, Impl::PrimitiveQuery);
-  if (state.may_block || m.scene.spheres.empty()) return state.may_block;
-  std::call_once(m.sphere_scene_built, [&] { m.BuildSphereScene(); });
-  query(m.sphere_scene, Impl::SphereQuery);
-  return state.may_block;
+  std::call_once(m.volume_tree_built, [&] { m.BuildVolumeTree(); });
+  const PyramidTester tester(pyramid);
+  int tested = 0;
+  return m.volume_tree.Any(
+      [&](const Vec3& lo, const Vec3& hi) { return tester.BoxMayTouch(lo, hi); },
+      [&](uint32_t item) {
+        const Impl::VolumeItem& at = m.volume_items[item];
+        const GeometryRecord& record = m.records[at.geom];
+        if (Impl::LightOf(record, at.prim) == light) return false;  // the light itself
+        if (++tested > Impl::kMaxTestedPrimitives) return true;
+        if (record.kind == GeometryKind::kSpheres) {
+          const Sphere& s = m.scene.spheres[record.sphere_index[at.prim]];
+          return tester.SphereMayTouch(m.SphereCentre(s, time), s.radius);
+        }
+        Vec3 v[4];
+        const int count = m.PolygonAt(record, at.prim, time, v);
+        return tester.PolygonMayTouch(v, count);
+      });
 }
 
 bool Accelerator::BlocksAll(const LightPyramid& pyramid, float time, int light) const {

@@ -55,4 +55,52 @@ bool SphereMayTouch(const LightPyramid& pyramid, const Vec3& centre, float radiu
 bool PolygonBlocksAll(const LightPyramid& pyramid, const Vec3* vertices, int count);
 bool SphereBlocksAll(const LightPyramid& pyramid, const Vec3& centre, float radius);
 
+// PolygonMayTouch and SphereMayTouch for many primitives against one pyramid: what depends
+// on the pyramid alone (its hull, margin, face planes and their extents) is worked out once,
+// and each primitive's answer is the same as those functions give. BoxMayTouch first rules
+// out whole boxes of primitives: it is false only when the box lies beyond the pyramid's
+// bounding box, or beyond one of its face planes or the surface plane, by more than the
+// margin (so every primitive inside it would be called separate on that plane too). The
+// exact tests also rule out primitives beyond the pyramid's bounding box by the margin.
+class PyramidTester {
+ public:
+  explicit PyramidTester(const LightPyramid& pyramid);
+  bool PolygonMayTouch(const Vec3* vertices, int count) const;
+  bool SphereMayTouch(const Vec3& centre, float radius) const;
+  bool BoxMayTouch(const Vec3& lo, const Vec3& hi) const;
+
+  struct D3 {  // double precision (light_volume.cpp says why)
+    double x = 0, y = 0, z = 0;
+  };
+
+ private:
+  // The faces' normals and the hull's extent along them, not normalized (the box filter's)
+  // and normalized (the exact tests'), each worked out at its first use: most pyramids are
+  // ruled apart from everything by their bounding box and surface plane alone.
+  struct Face {
+    D3 axis;
+    double norm1, lo, hi;
+  };
+  struct UnitFace {
+    D3 axis;
+    bool valid;  // false where the face is degenerate
+    double lo, hi;
+  };
+  void FaceAxes() const;
+  // The slack of a test on unnormalized face `f` of an interval [lo, hi] along it.
+  double RawSlack(const Face& f, double lo, double hi) const;
+  void UnitFaceAxes() const;
+  // Whether box [lo, hi] is apart from the hull's bounding box by more than `slack`.
+  bool OutsideBox(const D3& lo, const D3& hi, double slack) const;
+
+  std::array<D3, 5> hull_;  // apex, then the corners
+  double margin_;
+  D3 surface_;             // the surface normal as given
+  double surface_offset_;  // the apex along it
+  D3 box_lo_, box_hi_;     // the hull's bounding box
+  mutable bool faces_ready_ = false, units_ready_ = false;
+  mutable std::array<Face, 5> face_;
+  mutable std::array<UnitFace, 5> unit_;
+};
+
 }  // namespace adaptrace
