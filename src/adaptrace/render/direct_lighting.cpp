@@ -123,7 +123,12 @@ Rgb DirectLighting::EstimateQuadLight(int index, const ShadingPoint& sp, const R
     DecideAboveHorizon(index, sp, estimate.sums, counts);
   const int rays = static_cast<int>(counts.rays.shadow) - shadow_rays_before;
   counts.effect(Effect::kShadows).AddPoint(static_cast<uint32_t>(rays), estimate.refined);
-  return estimate.umbra ? Rgb(0.0f) : QuadLightRadiance(index, sp, estimate.sums);
+  if (estimate.umbra) return Rgb(0.0f);
+  const LightSampleSums& sums = estimate.sums;
+  if (!estimate.irradiance) return QuadLightRadiance(index, sp, sums);
+  // QuadLightRadiance without working out the irradiance again.
+  if (sums.count <= 0 || sums.visible_weight <= 0) return Rgb(0.0f);
+  return QuadLightRadianceFrom(sp, light_corners_[index], *estimate.irradiance, sums);
 }
 
 Vec3 DirectLighting::HardShadowTarget(int index, const ShadingPoint& sp) const {
@@ -217,12 +222,12 @@ DirectLighting::LightEstimate DirectLighting::AutoMethod(int index, const Shadin
     return estimate;
   }
   const QuadLightSamples samples = SamplesOf(index, sp);
+  estimate.irradiance = QuadLightIrradiance(light, sp.point, sp.normal);
   auto domain = MakeAutoLightDomain(
       [&](int begin, int end, bool assume_visible, const auto& on_sample) {
         ForUniformSamples(samples, sp, random, begin, end, assume_visible, counts, on_sample);
       },
-      lit, sp.material->diffuse / kPi * QuadLightIrradiance(light, sp.point, sp.normal),
-      light.area);
+      lit, sp.material->diffuse / kPi * *estimate.irradiance, light.area);
   const AutoResult result = Auto(domain, auto_settings_);
   counts.effect(Effect::kShadows).AddError(result.error);
   estimate.sums = domain.sums;

@@ -131,6 +131,7 @@ class DirectLighting {
     bool umbra = false;           // the corner test says no part of the light is visible
     bool refined = false;         // the method's test asked for more rays
     bool by_solid_angle = false;  // the samples were placed by solid angle (none below the horizon)
+    std::optional<Rgb> irradiance;  // the light's exact irradiance, where the method needed it
   };
 
   Rgb PointLights(const ShadingPoint& sp, PixelCounts& counts) const;
