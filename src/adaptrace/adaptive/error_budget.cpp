@@ -49,15 +49,31 @@ float DoublingThreshold(std::span<const float> errors, std::span<const int> coun
     }
   }
   if (open.empty()) return kNone;
-  const double a = exponent;
-  // The image's error when every open point gets its optimal count at gain per sample g:
-  // d/dn e (n0/n)^a = g at n = (a e n0^a / g)^(1 / (a + 1)).
+  const double a = exponent, top = max_count;
+  // A point's optimal count at gain per sample g is n = c G, with c = (a e n0^a)^(1/(a+1))
+  // and G = g^(-1/(a+1)) (d/dn e (n0/n)^a = g there), and its error then e (n0/n)^a =
+  // k G^-a with k = e n0^a c^-a; clamped to n0 (error e) and to the maximum.
+  struct Open {
+    double e, n0, c, k, at_max;
+  };
+  std::vector<Open> points;
+  points.reserve(open.size());
+  for (size_t i : open) {
+    const double e = errors[i], n0 = counts[i];
+    const double c = std::pow(a * e * std::pow(n0, a), 1 / (a + 1));
+    points.push_back({e, n0, c, e * std::pow(n0, a) * std::pow(c, -a), e * std::pow(n0 / top, a)});
+  }
   const auto error_at = [&](double g) {
+    if (!(g > 0)) {
+      double sum = fixed;
+      for (const Open& p : points) sum += p.at_max;
+      return sum;
+    }
+    const double big_g = std::pow(g, -1 / (a + 1)), fall = std::pow(big_g, -a);
     double sum = fixed;
-    for (size_t i : open) {
-      const double e = errors[i], n0 = counts[i];
-      const double n = g > 0 ? std::pow(a * e * std::pow(n0, a) / g, 1 / (a + 1)) : max_count;
-      sum += e * std::pow(n0 / std::clamp(n, n0, static_cast<double>(max_count)), a);
+    for (const Open& p : points) {
+      const double n = p.c * big_g;
+      sum += n <= p.n0 ? p.e : n >= top ? p.at_max : p.k * fall;
     }
     return sum;
   };
@@ -65,7 +81,7 @@ float DoublingThreshold(std::span<const float> errors, std::span<const int> coun
   // Bisection in log g: at g = a * largest_key no point wants more (the error is the total).
   double high = a * largest_key, low = high * 1e-12;
   while (error_at(low) > budget) low *= 1e-6;  // (reached: at 0 the budget is met)
-  for (int step = 0; step < 60; ++step) {
+  for (int step = 0; step < 40; ++step) {
     const double middle = std::sqrt(low * high);
     (error_at(middle) > budget ? high : low) = middle;
   }
