@@ -75,13 +75,14 @@ std::vector<uint8_t> PilotPixels(int width, int height) {
 
 // The threshold at which the image, as its pilot pixels predict it, meets `target`: the
 // forced minimum itself (kNoTarget) when the pilot meets it already.
-float PilotThreshold(Film& scratch, const std::vector<uint8_t>& pilot, float target) {
-  scratch.EstimateFromNestedErrors();
+float PilotThreshold(const Film& scratch, const std::vector<uint8_t>& pilot, float target) {
+  // Only the pilot's pixels: the rest of the film was never written.
   std::vector<float> errors;
   for (int y = 0; y < scratch.height(); ++y)
     for (int x = 0; x < scratch.width(); ++x)
       if (pilot[static_cast<size_t>(y) * scratch.width() + x])
-        errors.push_back(scratch.error_estimate(x, y));
+        errors.push_back(scratch.NestedErrorEstimate(Effect::kShadows, x, y) +
+                         scratch.NestedErrorEstimate(Effect::kGlossy, x, y));
   const float threshold =
       RerenderThreshold(errors, std::vector<uint8_t>(errors.size(), 1), target, kLanding);
   return std::isfinite(threshold) ? threshold : kNoTarget;
