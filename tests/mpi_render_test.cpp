@@ -38,6 +38,9 @@ struct Case {
   const char* name;
   const char* scene;  // "lens" for the default scene with an aperture
   const char* flags;
+  // 64x48 makes the nested auto effects' pilot the whole image; 128x96 a grid of one pixel
+  // in 3x3 (render/nested_passes.h), whose threshold the root shares.
+  const char* size = "--width 64 --height 48";
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -55,7 +58,7 @@ TEST_P(MpiBitIdentical, SameBytesAndCountsAsOneProcess) {
     return fmt::format("-o '{0}.png' --exr '{0}.exr' --stats '{0}.json'", base.string());
   };
   const std::string common =
-      fmt::format("render '{}' {} --width 64 --height 48 --tile-size 8 --seed 3", scene, c.flags);
+      fmt::format("render '{}' {} {} --tile-size 8 --seed 3", scene, c.flags, c.size);
   const testing::CliRun one = testing::RunCli(common + " --threads 2 " + outputs("one"), folder);
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const nlohmann::json one_stats = nlohmann::json::parse(ReadText(folder / "one.json"));
@@ -88,7 +91,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"aa_auto", "builtin:fig3", "--aa auto"},
                       Case{"shadows_uniform", "builtin:fig5", "--shadows uniform --shadow-rays 16"},
                       Case{"shadows_tpm", "builtin:fig5", "--shadows tpm --shadow-rays 32"},
+                      Case{"shadows_auto", "builtin:fig5", "--shadows auto"},
+                      Case{"shadows_auto_pilot", "builtin:fig5",
+                           "--shadows auto --target-error 1e-5", "--width 128 --height 96"},
                       Case{"glossy_uniform", "builtin:fig7", "--glossy uniform --glossy-rays 16"},
+                      Case{"glossy_auto", "builtin:fig7", "--glossy auto --target-error 1e-5"},
                       Case{"glossy_adaptive", "builtin:fig7", "--glossy adaptive --glossy-rays 32"},
                       Case{"motion_uniform", "builtin:fig8", "--motion uniform --motion-rays 8"},
                       Case{"motion_adaptive", "builtin:fig8", "--motion adaptive --motion-rays 16"},

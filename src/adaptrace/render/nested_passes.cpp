@@ -204,13 +204,16 @@ RenderResult RenderNestedAutoPasses(const Scene& scene, const RenderOptions& opt
         fmt::format("pass {} ({} pixels)", pass_number, next.count), next.count);
     result.counts += pass.counts;
     tiles_rendered += pass.tiles;
-    // An interrupted pass is dropped: the film keeps the last finished one. (Under an
-    // exchange only the root counts every process's pixels; the others learn at the next
-    // decision.)
-    if (cancelled() || pass.pixels_done < next.count) {
+    // An interrupted pass is dropped: the film keeps the last finished one. Under an
+    // exchange only the root counts every process's pixels: its verdict is everyone's.
+    bool complete = !cancelled() && pass.pixels_done >= next.count;
+    if (options.exchange) {
+      std::vector<uint8_t> verdict{static_cast<uint8_t>(complete ? 1 : 0)};
+      complete = !options.exchange->ShareFromRoot(verdict) && verdict[0] != 0;
+    }
+    if (!complete) {
       stopped = true;
-      if (!options.exchange) break;
-      continue;
+      break;
     }
     for (size_t i = 0; i < size; ++i) {
       if (!next.again[i]) continue;
