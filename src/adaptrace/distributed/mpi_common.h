@@ -7,9 +7,16 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <chrono>
 #include <string>
 
 namespace adaptrace::distributed::mpi {
+
+// One liveness rule for the tile exchange and the comparisons: a rank says it is alive this
+// often while others may wait for it, and a rank silent for kLostAfter is lost (the job
+// ends with an error).
+inline constexpr auto kAliveEvery = std::chrono::milliseconds(500);
+inline constexpr auto kLostAfter = std::chrono::seconds(10);
 
 // The ranks' world: 0 and 1 until MPI runs (Session).
 struct World {

@@ -25,8 +25,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using mpi::Check;
 
-constexpr auto kAliveEvery = std::chrono::milliseconds(500);
-constexpr auto kLostAfter = std::chrono::seconds(10);
+using mpi::kAliveEvery;
+using mpi::kLostAfter;
 
 // What a rank brings to an agreement; the largest wins.
 enum Status : int {

@@ -26,10 +26,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using mpi::Check;
 
-// A worker says it is alive this often while a pass runs; a rank silent for kLostAfter
-// while the other waits for it is lost (the job ends with an error).
-constexpr auto kHeartbeat = std::chrono::milliseconds(500);
-constexpr auto kLostAfter = std::chrono::seconds(10);
+// A worker says it is alive every kAliveEvery while a pass runs (mpi_common.h).
+using mpi::kAliveEvery;
+using mpi::kLostAfter;
 // How long the root waits, after an interrupt, for the tiles the workers were rendering.
 // Short: mpirun kills the ranks 1 s after it passes on a SIGINT as SIGTERM.
 constexpr auto kCancelGrace = std::chrono::milliseconds(500);
@@ -410,7 +409,7 @@ void MpiTileExchange::FetchTiles() {
     if (outstanding && now - asked_at > kLostAfter)
       mpi::Fatal(fmt::format("the root (rank 0) did not answer for {} s: lost",
                              std::chrono::duration_cast<std::chrono::seconds>(kLostAfter).count()));
-    if (now - last_sent > kHeartbeat) {
+    if (now - last_sent > kAliveEvery) {
       Check(MPI_Send(nullptr, 0, MPI_BYTE, 0, mpi::kHeartbeat, MPI_COMM_WORLD), "MPI_Send");
       last_sent = now;
     }
